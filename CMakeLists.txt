@@ -1,0 +1,37 @@
+cmake_minimum_required(VERSION 3.25)
+project(quadlab VERSION 0.1.0 LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(QUADLAB_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(QUADLAB_BUILD_BENCH "Build the Google Benchmark suites" ON)
+option(QUADLAB_NATIVE "Tune for this CPU (-march=native)" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(QUADLAB_NATIVE)
+  add_compile_options(-march=native)
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+# The control library: header-only, Eigen and std only.
+add_library(quadlab_core INTERFACE)
+target_include_directories(quadlab_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(quadlab_core INTERFACE Eigen3::Eigen)
+add_library(quadlab::core ALIAS quadlab_core)
+
+add_subdirectory(server)
+
+if(QUADLAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(QUADLAB_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,102 @@
+#pragma once
+// Box-constrained QP  min ½ xᵀH x + gᵀx  s.t. lo ≤ x ≤ hi  for the two rotor controls, by the
+// projected-Newton method of Tassa, Mansard & Todorov, "Control-Limited Differential Dynamic
+// Programming" (ICRA 2014), Algorithm 3. It is the QP that the box-constrained backward pass solves
+// for the feedforward step k at each stage.
+#include <Eigen/Cholesky>
+#include <array>
+#include <cmath>
+
+#include "quadlab/types.hpp"
+
+namespace quadlab {
+
+struct BoxQpResult {
+  Vec2 x = Vec2::Zero();
+  std::array<bool, 2> free{true, true};  // not clamped at a bound at the solution
+  bool ok = true;                        // false: H restricted to the free set is not PD
+  int iterations = 0;
+};
+
+namespace detail {
+
+inline Vec2 clamp(const Vec2& x, const Vec2& lo, const Vec2& hi) { return x.cwiseMax(lo).cwiseMin(hi); }
+
+inline double qp_value(const Mat2& H, const Vec2& g, const Vec2& x) { return x.dot(g) + 0.5 * x.dot(H * x); }
+
+// Newton direction on the free set with clamped entries held: solves H_ff d_f = −(g + H x_c)_f − ...
+// i.e. the minimiser over the free coordinates, returned as a step from x. False if H_ff is not PD.
+inline bool free_newton_step(const Mat2& H, const Vec2& g, const Vec2& x, const std::array<bool, 2>& free,
+                             Vec2& step) {
+  Vec2 x_clamped = x;
+  for (int i = 0; i < 2; ++i)
+    if (free[i]) x_clamped[i] = 0.0;
+  const Vec2 grad_c = g + H * x_clamped;  // gradient with the free part removed
+  step.setZero();
+  if (free[0] && free[1]) {
+    Eigen::LLT<Mat2> llt(H);
+    if (llt.info() != Eigen::Success) return false;
+    step = -llt.solve(grad_c) - x;
+  } else {
+    const int i = free[0] ? 0 : 1;
+    if (!(H(i, i) > 0.0)) return false;
+    step[i] = -grad_c[i] / H(i, i) - x[i];
+  }
+  return true;
+}
+
+}  // namespace detail
+
+// x0 warm-starts the search (the previous iteration's k is a good guess).
+inline BoxQpResult box_qp(const Mat2& H, const Vec2& g, const Vec2& lo, const Vec2& hi, const Vec2& x0,
+                          int max_iterations = 50) {
+  constexpr double kMinGradNorm = 1e-8, kMinRelImprove = 1e-8, kArmijo = 0.1, kStepDecrease = 0.6,
+                   kMinStep = 1e-22;
+  BoxQpResult r;
+  r.x = detail::clamp(x0, lo, hi);
+  double value = detail::qp_value(H, g, r.x);
+  double old_value = 0.0;
+  for (r.iterations = 0; r.iterations < max_iterations; ++r.iterations) {
+    if (r.iterations > 0 && old_value - value < kMinRelImprove * std::abs(old_value)) break;
+    old_value = value;
+    const Vec2 grad = g + H * r.x;
+    for (int i = 0; i < 2; ++i) {
+      const bool clamped = (r.x[i] <= lo[i] && grad[i] > 0.0) || (r.x[i] >= hi[i] && grad[i] < 0.0);
+      r.free[i] = !clamped;
+    }
+    if (!r.free[0] && !r.free[1]) break;  // every coordinate at a bound, pushing outward
+    double grad_norm = 0.0;
+    for (int i = 0; i < 2; ++i)
+      if (r.free[i]) grad_norm += grad[i] * grad[i];
+    if (std::sqrt(grad_norm) < kMinGradNorm) break;
+
+    Vec2 search;
+    if (!detail::free_newton_step(H, g, r.x, r.free, search)) {
+      r.ok = false;
+      return r;
+    }
+    const double slope = search.dot(grad);
+    if (slope >= 0.0) break;  // no descent left: numerically converged
+
+    // Projected Armijo backtracking along the Newton direction.
+    double step = 1.0;
+    Vec2 candidate = detail::clamp(r.x + step * search, lo, hi);
+    double candidate_value = detail::qp_value(H, g, candidate);
+    while ((candidate_value - value) / (step * slope) < kArmijo) {
+      step *= kStepDecrease;
+      if (step < kMinStep) break;
+      candidate = detail::clamp(r.x + step * search, lo, hi);
+      candidate_value = detail::qp_value(H, g, candidate);
+    }
+    if (step < kMinStep) break;
+    r.x = candidate;
+    value = candidate_value;
+  }
+  // Report the free set at the solution, which the feedback gain K needs.
+  const Vec2 grad = g + H * r.x;
+  for (int i = 0; i < 2; ++i)
+    r.free[i] = !((r.x[i] <= lo[i] && grad[i] > 0.0) || (r.x[i] >= hi[i] && grad[i] < 0.0));
+  return r;
+}
+
+}  // namespace quadlab

@@ -1,0 +1,81 @@
+#pragma once
+// Infinite-horizon discrete LQR: solve the DARE  P = Q + AᵀPA − AᵀPB (BᵀPB + R)⁻¹ BᵀPA  and return
+// K = −(BᵀPB + R)⁻¹BᵀPA (the study's sign, §2.3), so that ū = K z̄ and z̄₊ = (A + BK) z̄.
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+#include <array>
+#include <complex>
+
+#include "quadlab/types.hpp"
+
+namespace quadlab {
+
+struct LqrSettings {
+  double tolerance = 1e-12;   // stop when ‖P_{k+1} − P_k‖ ≤ tolerance · ‖P_{k+1}‖
+  int max_iterations = 100;   // doubling steps; each squares the contraction, so ~20 suffice
+};
+
+struct LqrSolution {
+  Mat26 K = Mat26::Zero();
+  Mat6 P = Mat6::Zero();
+  std::array<std::complex<double>, 6> eigenvalues{};  // of the closed loop A + BK
+  double spectral_radius = 0.0;
+  bool converged = false;
+  int iterations = 0;
+  double residual = 0.0;  // max-abs DARE residual at the returned P
+};
+
+// DARE residual  Q + AᵀPA − AᵀPB (BᵀPB + R)⁻¹ BᵀPA − P  (zero at the solution).
+inline Mat6 dare_residual(const Mat6& A, const Mat62& B, const Mat6& Q, const Mat2& R, const Mat6& P) {
+  const Mat26 BtPA = B.transpose() * P * A;
+  const Mat2 S = R + B.transpose() * P * B;
+  return Q + A.transpose() * P * A - BtPA.transpose() * S.llt().solve(BtPA) - P;
+}
+
+// The gain for a given P.
+inline Mat26 lqr_gain(const Mat6& A, const Mat62& B, const Mat2& R, const Mat6& P) {
+  const Mat2 S = R + B.transpose() * P * B;
+  return -S.llt().solve(B.transpose() * P * A);
+}
+
+// Structure-preserving doubling (Chu, Fan, Lin 2005): iterates A_k, G_k, H_k with H_k → P,
+// squaring the closed-loop contraction each step. The plain Riccati recursion needs thousands of
+// steps at dt = 0.01, where the closed-loop poles sit near 1.
+inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, const Mat2& R,
+                              const LqrSettings& settings = {}) {
+  LqrSolution s;
+  Mat6 Ak = A;
+  Mat6 G = B * R.llt().solve(B.transpose());
+  Mat6 H = Q;
+  const Mat6 I = Mat6::Identity();
+  for (s.iterations = 1; s.iterations <= settings.max_iterations; ++s.iterations) {
+    const Eigen::PartialPivLU<Mat6> W(I + G * H);
+    const Mat6 WA = W.solve(Ak);        // (I + G H)⁻¹ A_k
+    const Mat6 WG = W.solve(G);         // (I + G H)⁻¹ G_k
+    const Mat6 H_next = H + Ak.transpose() * H * WA;
+    G = G + Ak * WG * Ak.transpose();
+    G = 0.5 * (G + G.transpose()).eval();
+    Ak = Ak * WA;
+    const double change = (H_next - H).norm();
+    H = 0.5 * (H_next + H_next.transpose());
+    if (!H.allFinite()) break;
+    if (change <= settings.tolerance * H.norm()) {
+      s.converged = true;
+      break;
+    }
+  }
+  s.P = H;
+  s.K = lqr_gain(A, B, R, s.P);
+  s.residual = dare_residual(A, B, Q, R, s.P).cwiseAbs().maxCoeff();
+  const Eigen::EigenSolver<Mat6> eig(A + B * s.K, false);
+  for (int i = 0; i < 6; ++i) {
+    s.eigenvalues[i] = eig.eigenvalues()[i];
+    s.spectral_radius = std::max(s.spectral_radius, std::abs(s.eigenvalues[i]));
+  }
+  if (!s.P.allFinite()) s.converged = false;
+  s.iterations = std::min(s.iterations, settings.max_iterations);
+  return s;
+}
+
+}  // namespace quadlab

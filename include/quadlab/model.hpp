@@ -1,0 +1,134 @@
+#pragma once
+// The planar quadrotor (ERRATA.md, "Model"): continuous dynamics f(z, u), the discrete step
+// z₊ = F(z, u) by explicit Euler or RK4, and the analytic Jacobians A = ∂F/∂z, B = ∂F/∂u.
+#include <cmath>
+#include <optional>
+
+#include "quadlab/types.hpp"
+
+namespace quadlab {
+
+enum class Integrator { euler, rk4 };
+
+struct ModelParams {
+  double mass = 0.6;      // m, kg
+  double inertia = 0.15;  // I, kg·m²
+  double arm = 0.2;       // r, m, centre to rotor
+  double gravity = 9.81;  // g, m/s²
+  double dt = 0.01;       // s per discrete step
+  Integrator integrator = Integrator::euler;  // the study's default
+};
+
+// Linearisation of the discrete step: z₊ ≈ F(z*, u*) + A (z − z*) + B (u − u*).
+struct Jacobians {
+  Mat6 A;
+  Mat62 B;
+};
+
+class PlanarQuadrotor {
+ public:
+  explicit PlanarQuadrotor(const ModelParams& params = {}) : p_(params) {}
+
+  const ModelParams& params() const { return p_; }
+
+  // ż = f(z, u), eqs. 1–6 with the torque r(u1 − u2)/I.
+  Vec6 f(const Vec6& z, const Vec2& u) const {
+    const double thrust = u[0] + u[1];
+    const double s = std::sin(z[kTheta]), c = std::cos(z[kTheta]);
+    Vec6 dz;
+    dz << z[kVx], -thrust * s / p_.mass, z[kVy], thrust * c / p_.mass - p_.gravity, z[kOmega],
+        p_.arm * (u[0] - u[1]) / p_.inertia;
+    return dz;
+  }
+
+  // ∂f/∂z and ∂f/∂u of the continuous dynamics.
+  void f_jacobians(const Vec6& z, const Vec2& u, Mat6& Fz, Mat62& Fu) const {
+    const double thrust = u[0] + u[1];
+    const double s = std::sin(z[kTheta]), c = std::cos(z[kTheta]);
+    Fz.setZero();
+    Fz(kX, kVx) = 1.0;
+    Fz(kVx, kTheta) = -thrust * c / p_.mass;
+    Fz(kY, kVy) = 1.0;
+    Fz(kVy, kTheta) = -thrust * s / p_.mass;
+    Fz(kTheta, kOmega) = 1.0;
+    Fu.setZero();
+    Fu(kVx, 0) = Fu(kVx, 1) = -s / p_.mass;
+    Fu(kVy, 0) = Fu(kVy, 1) = c / p_.mass;
+    Fu(kOmega, 0) = p_.arm / p_.inertia;
+    Fu(kOmega, 1) = -p_.arm / p_.inertia;
+  }
+
+  // One discrete step z₊ = F(z, u) with the configured integrator.
+  Vec6 step(const Vec6& z, const Vec2& u) const {
+    return p_.integrator == Integrator::euler ? z + p_.dt * f(z, u) : rk4_step(z, u);
+  }
+
+  // A = ∂F/∂z, B = ∂F/∂u of the discrete step (analytic, for both integrators).
+  Jacobians linearize(const Vec6& z, const Vec2& u) const {
+    Jacobians J;
+    if (p_.integrator == Integrator::euler) {
+      f_jacobians(z, u, J.A, J.B);
+      J.A *= p_.dt;
+      J.A.diagonal().array() += 1.0;
+      J.B *= p_.dt;
+    } else {
+      rk4_jacobians(z, u, J.A, J.B);
+    }
+    return J;
+  }
+
+  // u* = mg/2 per rotor (§1.2; ERRATA: not mg).
+  Vec2 hover() const { return Vec2::Constant(p_.mass * p_.gravity / 2.0); }
+
+  // Can the vehicle rest (v = 0, ω = 0) at orientation θ, and with which u? Rest needs
+  // (u1+u2) sinθ = 0, (u1+u2) cosθ = mg and u1 = u2: only θ ≡ 0 (mod 2π) works (§1.3–1.4).
+  std::optional<Vec2> equilibrium(double theta, double tol = 1e-9) const {
+    if (std::abs(std::sin(theta)) > tol || std::cos(theta) <= 0.0) return std::nullopt;
+    return Vec2::Constant(p_.mass * p_.gravity / (2.0 * std::cos(theta)));
+  }
+
+ private:
+  Vec6 rk4_step(const Vec6& z, const Vec2& u) const {
+    const double h = p_.dt;
+    const Vec6 k1 = f(z, u);
+    const Vec6 k2 = f(z + 0.5 * h * k1, u);
+    const Vec6 k3 = f(z + 0.5 * h * k2, u);
+    const Vec6 k4 = f(z + h * k3, u);
+    return z + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  }
+
+  // Chain rule through the four RK4 stages: stage i is evaluated at zᵢ = z + cᵢ h kᵢ₋₁.
+  void rk4_jacobians(const Vec6& z, const Vec2& u, Mat6& A, Mat62& B) const {
+    const double h = p_.dt;
+    Mat6 Fz;
+    Mat62 Fu;
+    const Vec6 k1 = f(z, u);
+    f_jacobians(z, u, Fz, Fu);
+    const Mat6 dk1z = Fz;
+    const Mat62 dk1u = Fu;
+
+    const Vec6 z2 = z + 0.5 * h * k1;
+    const Vec6 k2 = f(z2, u);
+    f_jacobians(z2, u, Fz, Fu);
+    const Mat6 dk2z = Fz * (Mat6::Identity() + 0.5 * h * dk1z);
+    const Mat62 dk2u = Fz * (0.5 * h * dk1u) + Fu;
+
+    const Vec6 z3 = z + 0.5 * h * k2;
+    const Vec6 k3 = f(z3, u);
+    f_jacobians(z3, u, Fz, Fu);
+    const Mat6 dk3z = Fz * (Mat6::Identity() + 0.5 * h * dk2z);
+    const Mat62 dk3u = Fz * (0.5 * h * dk2u) + Fu;
+
+    const Vec6 z4 = z + h * k3;
+    f_jacobians(z4, u, Fz, Fu);
+    const Mat6 dk4z = Fz * (Mat6::Identity() + h * dk3z);
+    const Mat62 dk4u = Fz * (h * dk3u) + Fu;
+
+    A = Mat6::Identity() + (h / 6.0) * (dk1z + 2.0 * dk2z + 2.0 * dk3z + dk4z);
+    B = (h / 6.0) * (dk1u + 2.0 * dk2u + 2.0 * dk3u + dk4u);
+  }
+
+  ModelParams p_;
+};
+
+}  // namespace quadlab

@@ -1,0 +1,131 @@
+#pragma once
+// From a spec to a closed-loop policy: LQR, TV-LQR or iLQR, over the steps start..N from a given
+// state. A whole run plans from step 0; a live session re-plans from where the vehicle is.
+#include <chrono>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "quadlab/ilqr.hpp"
+#include "quadlab/lqr.hpp"
+#include "quadlab/policy.hpp"
+#include "quadlab/problem.hpp"
+#include "quadlab/simulate.hpp"
+#include "quadlab/spec.hpp"
+#include "quadlab/tvlqr.hpp"
+
+namespace quadlab {
+
+struct SolverReport {
+  SolveStatus status = SolveStatus::converged;
+  int iterations = 0;
+  double cost = 0.0;  // J of the planned trajectory
+  double solve_ms = 0.0;
+  std::vector<IterationInfo> log;  // iLQR only
+};
+
+struct Plan {
+  int start_step = 0;
+  Problem problem;        // over steps start..N
+  Policy policy;          // steps start..N−1, indexed from 0
+  std::vector<Vec6> z;    // the planned (nominal, push-free) trajectory, N − start + 1
+  std::vector<Vec2> u;    // N − start
+  SolverReport solver;
+  std::optional<LqrSolution> lqr;  // the LQR controller's gains
+};
+
+// Infinite-horizon LQR about hover (θ = 0 is the only rest orientation, model.hpp) with the
+// diagonal weights q, r.
+inline LqrSolution hover_lqr(const ModelParams& params, const Vec6& q, const Vec2& r) {
+  const PlanarQuadrotor model(params);
+  const Jacobians J = model.linearize(Vec6::Zero(), model.hover());
+  return solve_dare(J.A, J.B, q.asDiagonal(), r.asDiagonal());
+}
+
+namespace detail {
+
+inline double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Policy u = u* + K (z − z_des,n) (+ k_n) around the reference.
+inline Policy reference_policy(const Problem& p, std::span<const Mat26> K, std::span<const Vec2> k) {
+  const int N = p.horizon();
+  Policy policy;
+  policy.z_ref.assign(p.z_des.begin(), p.z_des.begin() + N);
+  policy.u_ref.assign(N, p.u_ref);
+  for (int n = 0; n < N && !k.empty(); ++n) policy.u_ref[n] += k[n];
+  policy.K.assign(K.begin(), K.end());
+  policy.u_min = p.u_min;
+  policy.u_max = p.u_max;
+  return policy;
+}
+
+// LQR and TV-LQR plan no trajectory of their own: predict it by flying the policy without pushes.
+inline void predict(const PlanarQuadrotor& model, Plan& plan) {
+  const Trajectory tr = simulate(model, plan.policy, plan.problem.z0, plan.problem.z_des, DisturbanceSpec{});
+  plan.z = tr.z;
+  plan.u = tr.u;
+  plan.solver.cost = plan.problem.cost(plan.z, plan.u);
+}
+
+inline std::vector<Vec2> initial_controls(const Spec& spec, const Problem& p, std::span<const Vec2> warm) {
+  const int N = p.horizon();
+  if (static_cast<int>(warm.size()) == N) return {warm.begin(), warm.end()};
+  const Vec2 u0 = spec.controller.initial_controls == InitialControls::hover ? p.u_ref : Vec2::Zero();
+  return std::vector<Vec2>(N, u0);
+}
+
+}  // namespace detail
+
+// warm_u (size N − start) warm-starts iLQR; otherwise the spec's initial_controls are used.
+inline Plan make_plan(const Spec& spec, const Vec6& z_start, int start = 0, const IterationCallback& callback = {},
+                      std::span<const Vec2> warm_u = {}) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const PlanarQuadrotor model(spec.model);
+  Plan plan;
+  plan.start_step = start;
+  plan.problem = make_problem(spec, z_start, start);
+  const Problem& p = plan.problem;
+  const int N = p.horizon();
+  switch (spec.controller.type) {
+    case ControllerType::lqr: {
+      plan.lqr = hover_lqr(spec.model, spec.controller.Q, spec.controller.R);
+      const std::vector<Mat26> K(N, plan.lqr->K);
+      plan.policy = detail::reference_policy(p, K, {});
+      plan.solver.status = plan.lqr->converged ? SolveStatus::converged : SolveStatus::max_iterations;
+      plan.solver.iterations = plan.lqr->iterations;
+      detail::predict(model, plan);
+      break;
+    }
+    case ControllerType::tvlqr: {
+      const TvlqrSolution sol = tvlqr(model, p);
+      plan.policy = detail::reference_policy(p, sol.K, sol.k);
+      plan.solver.status = sol.ok ? SolveStatus::converged : SolveStatus::diverged;
+      plan.solver.iterations = 1;
+      detail::predict(model, plan);
+      break;
+    }
+    case ControllerType::ilqr: {
+      IlqrSettings settings;
+      settings.max_iterations = spec.controller.max_iterations;
+      settings.tolerance = spec.controller.tolerance;
+      IlqrSolver solver(model, settings);
+      const std::vector<Vec2> u0 = detail::initial_controls(spec, p, warm_u);
+      const Solution& sol = solver.solve(p, u0, callback);
+      plan.policy.z_ref.assign(sol.z.begin(), sol.z.begin() + N);
+      plan.policy.u_ref = sol.u;
+      plan.policy.K = sol.K;
+      plan.policy.u_min = p.u_min;
+      plan.policy.u_max = p.u_max;
+      plan.z = sol.z;
+      plan.u = sol.u;
+      plan.solver = {sol.status, sol.iterations, sol.cost, 0.0, sol.log};
+      break;
+    }
+  }
+  plan.solver.solve_ms = detail::ms_since(t0);
+  return plan;
+}
+
+}  // namespace quadlab

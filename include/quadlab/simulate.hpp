@@ -1,0 +1,99 @@
+#pragma once
+// The closed loop on the nonlinear model, with the study's random pushes, and its metrics.
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <span>
+#include <vector>
+
+#include "quadlab/model.hpp"
+#include "quadlab/policy.hpp"
+#include "quadlab/problem.hpp"
+#include "quadlab/spec.hpp"
+
+namespace quadlab {
+
+// ERRATA: after step i with i % period == 0, add independent U(−m, m) to vx, vy and ω.
+// The same seed gives the same pushes.
+class Pushes {
+ public:
+  explicit Pushes(const DisturbanceSpec& d) : d_(d), rng_(d.seed), draw_(-d.magnitude, d.magnitude) {}
+
+  bool due(int i) const { return d_.enabled && d_.period_steps > 0 && i % d_.period_steps == 0; }
+
+  void apply(Vec6& z) {
+    z[kVx] += draw_(rng_);
+    z[kVy] += draw_(rng_);
+    z[kOmega] += draw_(rng_);
+  }
+
+ private:
+  DisturbanceSpec d_;
+  std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> draw_;
+};
+
+struct Trajectory {
+  std::vector<double> t;      // N + 1, s
+  std::vector<Vec6> z;        // N + 1
+  std::vector<Vec2> u;        // N
+  std::vector<Vec6> z_des;    // N + 1
+};
+
+struct Metrics {
+  double cost = 0.0;                // J of the executed trajectory
+  double max_position_error = 0.0;  // m, max over n of ‖(x, y) − (x, y)_des‖
+  double rms_position_error = 0.0;  // m
+  Vec6 final_state = Vec6::Zero();
+  double u_min_seen = 0.0;          // N, over both rotors
+  double u_max_seen = 0.0;
+  int saturated_steps = 0;          // steps with a rotor at a thrust limit
+};
+
+// Flies `policy` for policy.size() steps from z0. z_des (size N + 1) is recorded for the output.
+inline Trajectory simulate(const PlanarQuadrotor& model, const Policy& policy, const Vec6& z0,
+                           std::span<const Vec6> z_des, const DisturbanceSpec& disturbance, double t0 = 0.0) {
+  const int N = policy.size();
+  Trajectory tr;
+  tr.t.resize(N + 1);
+  tr.z.resize(N + 1);
+  tr.u.resize(N);
+  tr.z_des.assign(z_des.begin(), z_des.begin() + N + 1);
+  Pushes pushes(disturbance);
+  const double dt = model.params().dt;
+  tr.z[0] = z0;
+  for (int i = 0; i < N; ++i) {
+    tr.t[i] = t0 + i * dt;
+    tr.u[i] = policy.control(i, tr.z[i]);
+    tr.z[i + 1] = model.step(tr.z[i], tr.u[i]);
+    if (pushes.due(i)) pushes.apply(tr.z[i + 1]);
+  }
+  tr.t[N] = t0 + N * dt;
+  return tr;
+}
+
+inline Metrics evaluate(const Trajectory& tr, const Problem& problem) {
+  Metrics m;
+  m.cost = problem.cost(tr.z, tr.u);
+  double sum_sq = 0.0;
+  for (std::size_t n = 0; n < tr.z.size(); ++n) {
+    const double e = std::hypot(tr.z[n][kX] - tr.z_des[n][kX], tr.z[n][kY] - tr.z_des[n][kY]);
+    m.max_position_error = std::max(m.max_position_error, e);
+    sum_sq += e * e;
+  }
+  m.rms_position_error = std::sqrt(sum_sq / static_cast<double>(tr.z.size()));
+  m.final_state = tr.z.back();
+  m.u_min_seen = INFINITY;
+  m.u_max_seen = -INFINITY;
+  constexpr double kAtLimit = 1e-9;
+  for (const Vec2& u : tr.u) {
+    m.u_min_seen = std::min(m.u_min_seen, u.minCoeff());
+    m.u_max_seen = std::max(m.u_max_seen, u.maxCoeff());
+    const bool saturated = ((u - problem.u_min).array() <= kAtLimit).any() || ((problem.u_max - u).array() <= kAtLimit).any();
+    m.saturated_steps += saturated ? 1 : 0;
+  }
+  if (tr.u.empty()) m.u_min_seen = m.u_max_seen = 0.0;
+  return m;
+}
+
+}  // namespace quadlab

@@ -1,0 +1,72 @@
+#pragma once
+// A run, described as plain data: the model, the horizon, the reference, the controller and its
+// weights, thrust limits and the random pushes. The CLI and the HTTP API both read and write it as
+// JSON (server/); the study's scenarios are default values of it (scenarios.hpp).
+#include <cmath>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "quadlab/model.hpp"
+#include "quadlab/types.hpp"
+
+namespace quadlab {
+
+enum class ControllerType { lqr, tvlqr, ilqr };
+enum class InitialControls { hover, zeros };
+enum class ReferenceType {
+  setpoint,  // z_des = target at every step
+  circle,    // ERRATA "Tracking": a circle of `radius` with period `period_steps`, at θ = theta
+  schedule,  // z_des of step n = target of the schedule segment containing n
+};
+enum class OnEnd { hold, loop };  // what a live session does when the horizon ends
+
+// Steps from ≤ n < to use Q and target; the segment whose `to` is the horizon also covers step N.
+struct Segment {
+  int from = 0;
+  int to = 0;
+  Vec6 Q = Vec6::Ones();  // diagonal of the state Hessian Q_n (the study's 2Q̄)
+  Vec6 target = Vec6::Zero();
+};
+
+struct ReferenceSpec {
+  ReferenceType type = ReferenceType::setpoint;
+  Vec6 target = Vec6::Zero();
+  double radius = 1.0;     // m (circle)
+  int period_steps = 1000; // steps per lap (circle)
+  double theta = 0.0;      // rad, the orientation asked for along the circle
+};
+
+struct ControllerSpec {
+  ControllerType type = ControllerType::lqr;
+  Vec6 Q = Vec6::Ones();  // diagonal, where no schedule segment covers a step
+  Vec2 R = Vec2::Ones();  // diagonal of the control Hessian
+  std::vector<Segment> schedule;
+  Vec2 u_min = Vec2::Constant(-INFINITY);  // N per rotor; −∞ and +∞ mean no limit
+  Vec2 u_max = Vec2::Constant(INFINITY);
+  int max_iterations = 100;  // iLQR
+  double tolerance = 1e-6;   // iLQR: stop when the relative cost decrease falls below this
+  InitialControls initial_controls = InitialControls::hover;
+
+  bool limited() const { return (u_min.array() > -INFINITY).any() || (u_max.array() < INFINITY).any(); }
+};
+
+struct DisturbanceSpec {
+  bool enabled = false;
+  int period_steps = 100;  // push after step i when i % period_steps == 0
+  double magnitude = 1.0;  // U(−magnitude, magnitude) on vx, vy and ω
+  std::uint64_t seed = 1;
+};
+
+struct Spec {
+  std::string scenario = "hover";
+  ModelParams model;
+  int horizon = 1000;  // N steps
+  Vec6 initial_state = Vec6::Zero();
+  ReferenceSpec reference;
+  ControllerSpec controller;
+  DisturbanceSpec disturbance;
+  OnEnd on_end = OnEnd::hold;
+};
+
+}  // namespace quadlab

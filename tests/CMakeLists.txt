@@ -1,0 +1,18 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Core library tests: one executable, one file per module.
+add_executable(quadlab_core_tests
+  test_model.cpp
+  test_box_qp.cpp
+  test_lqr.cpp
+  test_tvlqr.cpp
+  test_ilqr.cpp
+  test_scenarios.cpp
+)
+target_link_libraries(quadlab_core_tests PRIVATE quadlab::core GTest::gtest_main)
+gtest_discover_tests(quadlab_core_tests DISCOVERY_TIMEOUT 60)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/api/CMakeLists.txt)
+  add_subdirectory(api)
+endif()

@@ -1,0 +1,280 @@
+// The x–y plane seen from +z (y up) with an orthographic camera: metres on a grid, the vehicle
+// with its thrust arrows, the reference, the current plan as a ghost path and a fading trail.
+import * as THREE from 'three';
+import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+
+export const COLORS = {
+  background: 0x10151b,
+  grid: 0x1e2731,
+  axes: 0x3a4a5a,
+  body: 0xe6edf3,
+  rotor1: 0xff8a3d, // u1, at body +x
+  rotor2: 0x3db8ff, // u2, at body −x
+  plan: 0x8fd16a,
+  trail: 0xffd54a,
+  reference: 0xc77dff,
+};
+const VIEW_HEIGHT = 7; // metres visible vertically at zoom 1
+const TRAIL_POINTS = 600; // 6 s at dt = 0.01
+const ARROW_M_PER_N = 0.1; // thrust arrow length per newton (hover ≈ 0.29 m)
+const PUSH_GAIN = 1; // impulse in m/s per metre between the vehicle and the click
+const PUSH_MAX = 3; // m/s, so a far click is a shove and not a teleport
+
+let container, renderer, scene, camera, controls;
+let vehicle, arrows, planLine, trail, referenceGroup, desMarker;
+let hooks = {};
+let dirty = true;
+let follow = false;
+let planRevision = null; // revision of a plan set but not yet rendered
+const position = new THREE.Vector2();
+const counters = { ticks: 0, renders: 0 };
+
+/** hooks: onPush(impulse [dvx, dvy, dω]), onPlanDrawn(revision, time). */
+export function init(element, sceneHooks) {
+  container = element;
+  hooks = sceneHooks;
+
+  renderer = new THREE.WebGLRenderer({ antialias: true });
+  renderer.setPixelRatio(window.devicePixelRatio);
+  renderer.setClearColor(COLORS.background);
+  container.append(renderer.domElement);
+
+  scene = new THREE.Scene();
+  camera = new THREE.OrthographicCamera(-1, 1, 1, -1, 0.1, 100);
+  camera.position.set(0, 0, 10);
+
+  // GridHelper lies in x–z; turn it into the x–y plane. 1 m cells, axes drawn brighter.
+  const grid = new THREE.GridHelper(60, 60, COLORS.axes, COLORS.grid);
+  grid.rotation.x = Math.PI / 2;
+  grid.position.z = -1;
+  scene.add(grid);
+
+  referenceGroup = new THREE.Group();
+  scene.add(referenceGroup);
+  desMarker = new THREE.Mesh(
+    new THREE.RingGeometry(0.05, 0.075, 24),
+    new THREE.MeshBasicMaterial({ color: COLORS.reference }),
+  );
+  scene.add(desMarker);
+
+  planLine = new THREE.Line(
+    new THREE.BufferGeometry(),
+    new THREE.LineBasicMaterial({ color: COLORS.plan, transparent: true, opacity: 0.5 }),
+  );
+  scene.add(planLine);
+
+  trail = makeTrail();
+  scene.add(trail);
+
+  // Left button pushes (see onPointerUp); right or middle drag pans, the wheel zooms.
+  controls = new OrbitControls(camera, renderer.domElement);
+  controls.enableRotate = false;
+  controls.zoomToCursor = true;
+  controls.mouseButtons = { LEFT: null, MIDDLE: THREE.MOUSE.PAN, RIGHT: THREE.MOUSE.PAN };
+  controls.addEventListener('change', () => (dirty = true));
+
+  renderer.domElement.addEventListener('pointerdown', onPointerDown);
+  renderer.domElement.addEventListener('pointerup', onPointerUp);
+  new ResizeObserver(onWindowResize).observe(container);
+  onWindowResize();
+  setVehicleModel(0.2);
+  renderer.setAnimationLoop(animate);
+}
+
+function onWindowResize() {
+  const width = Math.max(1, container.clientWidth);
+  const height = Math.max(1, container.clientHeight);
+  const aspect = width / height;
+  camera.left = (-VIEW_HEIGHT / 2) * aspect;
+  camera.right = (VIEW_HEIGHT / 2) * aspect;
+  camera.top = VIEW_HEIGHT / 2;
+  camera.bottom = -VIEW_HEIGHT / 2;
+  camera.updateProjectionMatrix();
+  renderer.setSize(width, height);
+  dirty = true;
+}
+
+function animate() {
+  counters.ticks++;
+  if (follow && vehicle) {
+    const { x, y } = vehicle.position;
+    camera.position.set(x, y, camera.position.z);
+    controls.target.set(x, y, 0);
+  }
+  controls.update();
+  if (!dirty) return;
+  dirty = false;
+  renderer.render(scene, camera);
+  counters.renders++;
+  if (planRevision !== null) {
+    hooks.onPlanDrawn?.(planRevision, performance.now());
+    planRevision = null;
+  }
+}
+
+/** Rebuilds the vehicle for an arm length r (m): body, rotor 1 at +x, rotor 2 at −x, arrows. */
+export function setVehicleModel(arm) {
+  if (vehicle) scene.remove(vehicle);
+  vehicle = new THREE.Group();
+  const body = new THREE.Mesh(
+    new THREE.BoxGeometry(2 * arm, 0.04, 0.01),
+    new THREE.MeshBasicMaterial({ color: COLORS.body }),
+  );
+  vehicle.add(body);
+  arrows = [];
+  for (const [side, color] of [[1, COLORS.rotor1], [-1, COLORS.rotor2]]) {
+    const rotor = new THREE.Mesh(new THREE.BoxGeometry(0.12, 0.035, 0.01), new THREE.MeshBasicMaterial({ color }));
+    rotor.position.set(side * arm, 0.035, 0);
+    vehicle.add(rotor);
+    const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 1, 0), new THREE.Vector3(side * arm, 0.06, 0), 0.3, color, 0.06, 0.05);
+    vehicle.add(arrow);
+    arrows.push(arrow);
+  }
+  vehicle.position.z = 1; // above the paths
+  scene.add(vehicle);
+  dirty = true;
+}
+
+/** Places the vehicle at state z = [x, vx, y, vy, θ, ω] with rotor thrusts u = [u1, u2] (N). */
+export function showVehicle(z, u, zDes) {
+  vehicle.position.set(z[0], z[2], 1);
+  vehicle.rotation.z = z[4];
+  position.set(z[0], z[2]);
+  u?.forEach((thrust, i) => {
+    if (thrust === null) return;
+    arrows[i].setDirection(new THREE.Vector3(0, Math.sign(thrust) || 1, 0));
+    arrows[i].setLength(Math.max(Math.abs(thrust) * ARROW_M_PER_N, 1e-3), 0.06, 0.05);
+  });
+  if (zDes && zDes[0] !== null) desMarker.position.set(zDes[0], zDes[2], 0.5);
+  dirty = true;
+}
+
+/** The planned trajectory (rows of [x, vx, y, vy, θ, ω]) as a faint path. */
+export function showPlan(plan) {
+  planLine.geometry.dispose();
+  planLine.geometry = new THREE.BufferGeometry().setFromPoints(plan.z.map((s) => new THREE.Vector3(s[0], s[2], 0)));
+  planRevision = plan.revision;
+  dirty = true;
+}
+
+function makeTrail() {
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(TRAIL_POINTS * 3), 3));
+  geometry.setAttribute('color', new THREE.BufferAttribute(new Float32Array(TRAIL_POINTS * 3), 3));
+  geometry.setDrawRange(0, 0);
+  return new THREE.Line(geometry, new THREE.LineBasicMaterial({ vertexColors: true }));
+}
+
+const bg = new THREE.Color(COLORS.background);
+const trailColor = new THREE.Color(COLORS.trail);
+const mixed = new THREE.Color();
+
+/** The last TRAIL_POINTS flown positions, fading into the background with age. */
+export function showTrail(log) {
+  const count = Math.min(log.length, TRAIL_POINTS);
+  const start = log.length - count;
+  const pos = trail.geometry.attributes.position;
+  const col = trail.geometry.attributes.color;
+  for (let i = 0; i < count; i++) {
+    pos.setXYZ(i, log.z[0][start + i], log.z[2][start + i], 0.2);
+    mixed.lerpColors(bg, trailColor, (i + 1) / count);
+    col.setXYZ(i, mixed.r, mixed.g, mixed.b);
+  }
+  pos.needsUpdate = true;
+  col.needsUpdate = true;
+  trail.geometry.setDrawRange(0, count);
+  trail.geometry.computeBoundingSphere();
+  dirty = true;
+}
+
+/** A pose marker: a bar across the body at angle θ with a tick along body +y (thrust up). */
+function poseMarker(x, y, theta, arm) {
+  const points = [[-arm, 0], [arm, 0], [0, 0], [0, 0.15], [arm, 0], [arm - 0.06, 0.05]];
+  const geometry = new THREE.BufferGeometry().setFromPoints(points.map(([px, py]) => new THREE.Vector3(px, py, 0)));
+  const marker = new THREE.LineSegments(geometry, new THREE.LineBasicMaterial({ color: COLORS.reference }));
+  marker.position.set(x, y, 0.1);
+  marker.rotation.z = theta;
+  return marker;
+}
+
+/** The reference of a spec: the circle, the setpoint, or every schedule segment's target. */
+export function showReference(spec) {
+  for (const child of [...referenceGroup.children]) {
+    child.geometry.dispose();
+    referenceGroup.remove(child);
+  }
+  const ref = spec.reference ?? {};
+  const arm = spec.model?.arm ?? 0.2;
+  if (ref.type === 'circle') {
+    const curve = new THREE.EllipseCurve(0, 0, ref.radius, ref.radius);
+    const circle = new THREE.LineLoop(
+      new THREE.BufferGeometry().setFromPoints(curve.getPoints(128)),
+      new THREE.LineDashedMaterial({ color: COLORS.reference, dashSize: 0.1, gapSize: 0.07 }),
+    );
+    circle.computeLineDistances();
+    referenceGroup.add(circle);
+  } else if (ref.type === 'schedule') {
+    const seen = new Set();
+    for (const segment of spec.controller?.schedule ?? []) {
+      const [x, , y, , theta] = segment.target;
+      const key = `${x},${y},${theta}`;
+      if (!seen.has(key)) referenceGroup.add(poseMarker(x, y, theta, arm));
+      seen.add(key);
+    }
+  } else if (ref.target) {
+    referenceGroup.add(poseMarker(ref.target[0], ref.target[2], ref.target[4], arm));
+  }
+  dirty = true;
+}
+
+/** Centres the view on a box [xMin, yMin, xMax, yMax] (m) with a margin. */
+export function frame([xMin, yMin, xMax, yMax]) {
+  const cx = (xMin + xMax) / 2;
+  const cy = (yMin + yMax) / 2;
+  camera.position.set(cx, cy, 10);
+  controls.target.set(cx, cy, 0);
+  const aspect = container.clientWidth / Math.max(1, container.clientHeight);
+  const fit = Math.min(VIEW_HEIGHT / (yMax - yMin + 2), (VIEW_HEIGHT * aspect) / (xMax - xMin + 2));
+  camera.zoom = Math.min(fit, 1.5);
+  camera.updateProjectionMatrix();
+  controls.update();
+  dirty = true;
+}
+
+export function setFollow(on) {
+  follow = on;
+  dirty = true;
+}
+
+function clientToWorld(clientX, clientY) {
+  const rect = renderer.domElement.getBoundingClientRect();
+  const ndc = new THREE.Vector3(((clientX - rect.left) / rect.width) * 2 - 1, -((clientY - rect.top) / rect.height) * 2 + 1, 0);
+  ndc.unproject(camera);
+  return new THREE.Vector2(ndc.x, ndc.y);
+}
+
+/** Client (CSS pixel) coordinates of a world point: for tests and overlays. */
+export function worldToClient(x, y) {
+  const rect = renderer.domElement.getBoundingClientRect();
+  const p = new THREE.Vector3(x, y, 0).project(camera);
+  return { x: rect.left + ((p.x + 1) / 2) * rect.width, y: rect.top + ((1 - p.y) / 2) * rect.height };
+}
+
+let pressed = null;
+function onPointerDown(event) {
+  if (event.button === 0) pressed = event.pointerId;
+}
+
+// A click (or the end of a left drag) pushes the vehicle toward the pointer.
+function onPointerUp(event) {
+  if (event.button !== 0 || pressed !== event.pointerId) return;
+  pressed = null;
+  const offset = clientToWorld(event.clientX, event.clientY).sub(position);
+  const distance = offset.length();
+  if (distance < 1e-3) return;
+  const speed = Math.min(PUSH_GAIN * distance, PUSH_MAX);
+  offset.multiplyScalar(speed / distance);
+  hooks.onPush?.([offset.x, offset.y, 0]);
+}
+
+export const stats = () => ({ ...counters });

@@ -1,0 +1,103 @@
+// The steps received from the server, kept columnar (uPlot's shape) and free of duplicates.
+
+export const STATE_NAMES = ['x', 'vx', 'y', 'vy', 'theta', 'omega'];
+export const CONTROL_NAMES = ['u1', 'u2'];
+
+// One hour of steps at dt = 0.01 s; older steps are dropped beyond this so a looping session
+// left open cannot eat the tab's memory.
+const MAX_STEPS = 360_000;
+
+function lowerBound(sorted, value) {
+  let lo = 0;
+  let hi = sorted.length;
+  while (lo < hi) {
+    const mid = (lo + hi) >> 1;
+    if (sorted[mid] < value) lo = mid + 1;
+    else hi = mid;
+  }
+  return lo;
+}
+
+export class RunLog {
+  constructor() {
+    this.clear();
+  }
+
+  clear() {
+    this.n = [];
+    this.t = [];
+    this.z = STATE_NAMES.map(() => []);
+    this.u = CONTROL_NAMES.map(() => []);
+    this.zDes = STATE_NAMES.map(() => []);
+    this.dropped = 0; // steps the server skipped for us (slow client)
+    this.duplicates = 0; // steps received twice (reconnects) and ignored
+    this.version = (this.version ?? 0) + 1; // bumps on every change, so views redraw lazily
+  }
+
+  get length() {
+    return this.n.length;
+  }
+
+  get last() {
+    const i = this.n.length - 1;
+    if (i < 0) return null;
+    return {
+      n: this.n[i],
+      t: this.t[i],
+      z: this.z.map((c) => c[i]),
+      u: this.u.map((c) => c[i]),
+      zDes: this.zDes.map((c) => c[i]),
+    };
+  }
+
+  /**
+   * Appends a frame's steps. A step whose n we already hold with the same t is a duplicate
+   * (a reconnect replayed it) and is skipped; an n at or below the newest one with a different
+   * t means the run restarted (reset or on_end: loop), so the steps from n on are replaced.
+   */
+  add(frame) {
+    this.dropped += frame.dropped ?? 0;
+    for (const step of frame.steps) {
+      const lastN = this.n.length ? this.n[this.n.length - 1] : -1;
+      if (step.n <= lastN) {
+        const i = lowerBound(this.n, step.n);
+        if (this.n[i] === step.n && this.t[i] === step.t) {
+          this.duplicates++;
+          continue;
+        }
+        this.truncate(i);
+      }
+      this.push(step);
+    }
+    if (this.n.length > MAX_STEPS) this.dropFront(this.n.length - MAX_STEPS);
+    this.version++;
+  }
+
+  push(step) {
+    this.n.push(step.n);
+    this.t.push(step.t);
+    for (let k = 0; k < 6; k++) {
+      this.z[k].push(step.z[k]);
+      this.zDes[k].push(step.z_des?.[k] ?? null);
+    }
+    // The last step of a finite run has no control; keep the columns aligned with nulls.
+    for (let k = 0; k < 2; k++) this.u[k].push(step.u?.[k] ?? null);
+  }
+
+  columns() {
+    return [this.n, this.t, ...this.z, ...this.u, ...this.zDes];
+  }
+
+  truncate(i) {
+    for (const c of this.columns()) c.length = i;
+  }
+
+  dropFront(count) {
+    for (const c of this.columns()) c.splice(0, count);
+  }
+
+  /** Index of the first step with t >= tMin (for a rolling window). */
+  indexAtTime(tMin) {
+    return lowerBound(this.t, tMin);
+  }
+}
