@@ -1,0 +1,36 @@
+#pragma once
+// Small helpers every route uses: reading a JSON body under the size limit, and writing JSON and
+// errors in the one shape.
+#include <cstddef>
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include "api_error.hpp"
+
+namespace quadlab::server {
+
+inline constexpr std::size_t kMaxBodyBytes = 1 << 20;  // 1 MiB, enforced for chunked uploads too
+
+// Parses the request body as JSON. Throws ApiError 413 (over kMaxBodyBytes), 415 (a body whose
+// Content-Type is not application/json) or 400 (not valid JSON). An empty body reads as {}.
+nlohmann::json read_json_body(const httplib::Request& req);
+
+void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);
+void send_error(httplib::Response& res, const ApiError& error);
+
+// Runs handler, turning ApiError (and any other exception, as a 500) into the error shape.
+template <class Handler>
+void guarded(httplib::Response& res, Handler&& handler) {
+  try {
+    handler();
+  } catch (const ApiError& e) {
+    send_error(res, e);
+  } catch (const nlohmann::json::exception& e) {
+    send_error(res, ApiError(400, "bad_json", e.what()));
+  } catch (const std::exception& e) {
+    send_error(res, ApiError(500, "internal", e.what()));
+  }
+}
+
+}  // namespace quadlab::server
