@@ -24,6 +24,7 @@ export class RunLog {
   }
 
   clear() {
+    this.restartPending = false; // set when we asked for a reset and its steps are not here yet
     this.n = [];
     this.t = [];
     this.z = STATE_NAMES.map(() => []);
@@ -53,13 +54,18 @@ export class RunLog {
   /**
    * Appends a frame's steps. A step whose n we already hold with the same t is a duplicate
    * (a reconnect replayed it) and is skipped; an n at or below the newest one with a different
-   * t means the run restarted (reset or on_end: loop), so the steps from n on are replaced.
+   * t means the run restarted (on_end: loop), so the steps from n on are replaced. After a reset
+   * (markRestart) the first step at or below the newest n starts the log afresh, even when the
+   * new run repeats the old one exactly.
    */
   add(frame) {
     this.dropped += frame.dropped ?? 0;
     for (const step of frame.steps) {
       const lastN = this.n.length ? this.n[this.n.length - 1] : -1;
-      if (step.n <= lastN) {
+      if (step.n <= lastN && this.restartPending) {
+        this.truncate(0);
+        this.restartPending = false;
+      } else if (step.n <= lastN) {
         const i = lowerBound(this.n, step.n);
         if (this.n[i] === step.n && this.t[i] === step.t) {
           this.duplicates++;
@@ -82,6 +88,21 @@ export class RunLog {
     }
     // The last step of a finite run has no control; keep the columns aligned with nulls.
     for (let k = 0; k < 2; k++) this.u[k].push(step.u?.[k] ?? null);
+  }
+
+  /** Call before sending a reset: see add(). */
+  markRestart() {
+    this.restartPending = true;
+  }
+
+  /** The server says it is at `step`: a log ahead of it (reset answered, or a loop) is stale. */
+  syncStep(step) {
+    const lastN = this.n.length ? this.n[this.n.length - 1] : -1;
+    if (step < lastN) {
+      this.clear();
+      return true;
+    }
+    return false;
   }
 
   columns() {

@@ -1,0 +1,230 @@
+// The dashboard against the real server in real Chromium: pixels, streams, edits, exports, links.
+import { after, before, describe, test } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import {
+  PNG, clickButton, clickSlider, controller, debug, launchBrowser, openDashboard, screenshotPath,
+  selectOption, sessionView, setCheckbox, sleep, startServer, waitForRun,
+} from './harness.mjs';
+
+const TWO_PI = 2 * Math.PI;
+let server;
+let browser;
+
+before(async () => {
+  server = await startServer();
+  browser = await launchBrowser();
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+/** Opens a fresh tab per test (one EventSource each) and closes it after `body`. */
+async function withPage(hash, body) {
+  const page = await openDashboard(browser.context, `${server.url}/${hash}`);
+  try {
+    await body(page);
+    assert.deepEqual(page.problems, [], 'console errors or uncaught exceptions');
+  } finally {
+    await page.close();
+  }
+}
+
+const lastState = (page) => debug(page, () => window.__quadlab.log.last);
+const stepCount = (page) => debug(page, () => window.__quadlab.log.length);
+
+/** Pixels of the scene canvas whose colour is within `tol` of `rgb`, in a box around (cx, cy). */
+function matches(png, rgb, cx, cy, half, tol = 40) {
+  const found = [];
+  for (let y = Math.max(0, Math.round(cy - half)); y < Math.min(png.height, cy + half); y++) {
+    for (let x = Math.max(0, Math.round(cx - half)); x < Math.min(png.width, cx + half); x++) {
+      const i = (y * png.width + x) * 4;
+      if (rgb.every((c, k) => Math.abs(png.data[i + k] - c) <= tol)) found.push([x, y]);
+    }
+  }
+  return found;
+}
+
+describe('quadlab dashboard', () => {
+  test('loads without console errors and draws the vehicle with u1 at body +x', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      await clickButton(page, 'pause');
+      await page.waitForFunction(() => window.__quadlab.app.run?.status === 'paused');
+      await sleep(300); // let the last frame render
+      const state = await lastState(page);
+      const [x, , y, , theta] = state.z;
+      const canvas = page.locator('#scene canvas');
+      const box = await canvas.boundingBox();
+      const png = PNG.sync.read(await canvas.screenshot({ path: screenshotPath('vehicle') }));
+      const centre = await debug(page, ([wx, wy]) => window.__quadlab.worldToClient(wx, wy), [x, y]);
+      const right = await debug(page, ([wx, wy]) => window.__quadlab.worldToClient(wx, wy), [x + 1, y]);
+      const pxPerM = right.x - centre.x;
+      const [cx, cy] = [centre.x - box.x, centre.y - box.y];
+
+      const body = matches(png, [0xe6, 0xed, 0xf3], cx, cy, 0.25 * pxPerM);
+      assert.ok(body.length >= 10, `vehicle body pixels near (${cx.toFixed(0)}, ${cy.toFixed(0)}): ${body.length}`);
+      assert.equal(matches(png, [0xe6, 0xed, 0xf3], cx - 2 * pxPerM, cy, 0.25 * pxPerM).length, 0, 'no vehicle 2 m away');
+
+      // Near θ = 0 rotor 1 (orange) sits right of the centre, rotor 2 (blue) left of it.
+      assert.ok(Math.abs(theta) < 0.3, `hover θ = ${theta}`);
+      const meanX = (pts) => pts.reduce((s, p) => s + p[0], 0) / pts.length;
+      const rotor1 = matches(png, [0xff, 0x8a, 0x3d], cx, cy, 0.35 * pxPerM);
+      const rotor2 = matches(png, [0x3d, 0xb8, 0xff], cx, cy, 0.35 * pxPerM);
+      assert.ok(rotor1.length > 5 && rotor2.length > 5, `rotor pixels: u1 ${rotor1.length}, u2 ${rotor2.length}`);
+      assert.ok(meanX(rotor1) > cx && meanX(rotor2) < cx, 'u1 at body +x');
+      await page.screenshot({ path: screenshotPath('hover-paused') });
+    });
+  });
+
+  test('frames arrive and the plots grow', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      const before = await debug(page, () => ({ steps: window.__quadlab.log.length, plots: window.__quadlab.plotLengths() }));
+      await sleep(1500);
+      const later = await debug(page, () => ({ steps: window.__quadlab.log.length, plots: window.__quadlab.plotLengths() }));
+      assert.ok(later.steps > before.steps + 50, `steps ${before.steps} → ${later.steps}`);
+      assert.ok(later.plots.position > before.plots.position, `chart points ${before.plots.position} → ${later.plots.position}`);
+      const log = await debug(page, () => ({ n: window.__quadlab.log.n, duplicates: window.__quadlab.log.duplicates }));
+      assert.ok(log.n.every((n, i) => i === 0 || n > log.n[i - 1]), 'step numbers strictly increase');
+    });
+  });
+
+  test('moving a Q slider re-plans without a reload', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      const old = await debug(page, () => window.__quadlab.app.plan);
+      await clickSlider(page, 'Q x', 0.9);
+      await page.waitForFunction((rev) => window.__quadlab.app.plan.revision > rev, old.revision, { timeout: 10_000 });
+      const plan = await debug(page, () => window.__quadlab.app.plan);
+      const view = await sessionView(server.url, page);
+      const shownQx = await debug(page, () => 10 ** window.__quadlab.params.q0);
+      assert.ok(Math.abs(view.spec.controller.Q[0] - shownQx) / shownQx < 0.01, `server Qx ${view.spec.controller.Q[0]} vs slider ${shownQx}`);
+      assert.ok(view.spec.controller.Q[0] > 100, 'Q x moved up the log scale');
+      const gainsDiffer = JSON.stringify(plan.gains?.K) !== JSON.stringify(old.gains?.K);
+      const pathDiffers = JSON.stringify(plan.z) !== JSON.stringify(old.z);
+      assert.ok(gainsDiffer || pathDiffers, 'the new plan differs from the old one');
+      const label = await controller(page, 'Q x').locator('.lil-name').textContent();
+      assert.match(label, /Q x = \d+/, 'the label shows the real weight');
+    });
+  });
+
+  test('flip: a converged iLQR plan whose θ reaches 2π', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      await selectOption(page, 'scenario', 'flip');
+      await waitForRun(page, 'flip');
+      await page.waitForFunction(() => window.__quadlab.app.plan.controller === 'ilqr', null, { timeout: 30_000 });
+      const plan = await debug(page, () => window.__quadlab.app.plan);
+      assert.equal(plan.solver.status, 'converged');
+      const thetaEnd = plan.z.at(-1)[4];
+      const thetaMax = Math.max(...plan.z.map((z) => z[4]));
+      assert.ok(Math.abs(thetaEnd - TWO_PI) < 0.2, `final planned θ = ${thetaEnd}`);
+      assert.ok(thetaMax > TWO_PI - 0.2, `max planned θ = ${thetaMax}`);
+      const costPoints = await debug(page, () => window.__quadlab.plotLengths().cost);
+      assert.ok(costPoints > 1, 'the cost chart shows the iterations');
+      const segment = await controller(page, 'segment').isVisible();
+      assert.ok(segment, 'a scheduled scenario offers the segment picker');
+      await sleep(1500);
+      await page.screenshot({ path: screenshotPath('flip') });
+    });
+  });
+
+  test('the disturbance pushes the vehicle at its period', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      await setCheckbox(page, 'Disturbance', true);
+      await page.waitForFunction(() => window.__quadlab.app.overrides.disturbance?.enabled === true, null, { timeout: 5000 });
+      const view = await sessionView(server.url, page);
+      assert.equal(view.spec.disturbance.enabled, true);
+      const period = view.spec.disturbance.period_steps;
+      const from = (await lastState(page)).n;
+      await page.waitForFunction(([n0, p]) => window.__quadlab.log.last.n > n0 + 3.5 * p, [from, period], { timeout: 20_000 });
+      const { n, vx, vy } = await debug(page, () => ({ n: window.__quadlab.log.n, vx: window.__quadlab.log.z[1], vy: window.__quadlab.log.z[3] }));
+      const jumps = [];
+      for (let i = 1; i < n.length; i++) {
+        if (n[i] <= from || n[i] !== n[i - 1] + 1) continue; // only consecutive steps after the change
+        jumps.push({ n: n[i], dv: Math.hypot(vx[i] - vx[i - 1], vy[i] - vy[i - 1]) });
+      }
+      const sorted = jumps.map((j) => j.dv).sort((a, b) => a - b);
+      const median = sorted[sorted.length >> 1];
+      const peaks = jumps.filter((j) => j.dv > Math.max(0.05, 10 * median));
+      assert.ok(peaks.length >= 2, `velocity jumps: ${JSON.stringify(peaks)} (median step change ${median})`);
+      for (const peak of peaks) {
+        const phase = peak.n % period;
+        assert.ok(phase <= 1 || phase === period - 1, `jump at step ${peak.n} is off the ${period}-step period`);
+      }
+    });
+  });
+
+  test('a click in the scene pushes the vehicle toward the click', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      await sleep(500);
+      const [x, , y] = (await lastState(page)).z;
+      const target = await debug(page, ([wx, wy]) => window.__quadlab.worldToClient(wx, wy), [x + 1.5, y]);
+      const pushed = page.waitForRequest((req) => req.url().endsWith('/commands') && req.postDataJSON()?.action === 'push');
+      const from = (await lastState(page)).n;
+      await page.mouse.click(target.x, target.y);
+      const impulse = (await pushed).postDataJSON().impulse;
+      assert.ok(impulse[0] > 0.5 && Math.abs(impulse[1]) < 0.2 * impulse[0], `impulse ${impulse}`);
+      await page.waitForFunction((n0) => window.__quadlab.log.last.n > n0 + 30, from, { timeout: 10_000 });
+      const vxAfter = await debug(page, (n0) => {
+        const log = window.__quadlab.log;
+        return Math.max(...log.z[1].filter((_, i) => log.n[i] > n0));
+      }, from);
+      assert.ok(vxAfter > 0.5 * impulse[0], `vx after the push: ${vxAfter}`);
+    });
+  });
+
+  test('CSV export: the API header and one row per step received', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      await clickButton(page, 'pause');
+      await page.waitForFunction(() => window.__quadlab.app.run?.status === 'paused');
+      await sleep(500); // frames already on the wire arrive
+      const download = page.waitForEvent('download');
+      await clickButton(page, 'download CSV');
+      const file = await (await download).path();
+      const lines = fs.readFileSync(file, 'utf8').trim().split('\n');
+      const steps = await stepCount(page);
+      assert.equal(lines[0], 't,x,vx,y,vy,theta,omega,u1,u2,x_des,vx_des,y_des,vy_des,theta_des,omega_des');
+      assert.equal(lines.length - 1, steps, 'one row per step');
+      for (const line of lines.slice(1)) {
+        const cells = line.split(',');
+        assert.equal(cells.length, 15);
+        assert.ok(cells.slice(0, 7).every((c) => Number.isFinite(Number(c)) && c !== ''), `row ${line}`);
+      }
+      const json = page.waitForEvent('download');
+      await clickButton(page, 'download JSON');
+      const run = JSON.parse(fs.readFileSync(await (await json).path(), 'utf8'));
+      assert.equal(run.t.length, steps);
+      assert.equal(run.z[0].length, 6);
+    });
+  });
+
+  test('the URL holds the settings and a shared link reproduces them', async () => {
+    let link;
+    let original;
+    await withPage('#scenario=hover', async (page) => {
+      await clickSlider(page, 'Q y', 0.8);
+      await clickSlider(page, 'R u2', 0.3);
+      await setCheckbox(page, 'Thrust limits', true);
+      await setCheckbox(page, 'Disturbance', true);
+      await selectOption(page, 'speed', '2×');
+      await page.waitForFunction(() => {
+        const o = window.__quadlab.app.overrides;
+        return o.controller?.u_max != null && o.disturbance?.enabled && window.__quadlab.app.speed === 2;
+      }, null, { timeout: 10_000 });
+      await sleep(300); // the last PATCH's answer rewrites the URL
+      link = page.url();
+      original = await sessionView(server.url, page);
+    });
+    assert.match(link, /#.*scenario=hover/);
+    await withPage(link.slice(server.url.length + 1), async (page) => {
+      const copy = await sessionView(server.url, page);
+      assert.notEqual(copy.id, original.id, 'a new session');
+      for (const key of ['controller', 'disturbance', 'reference', 'initial_state']) {
+        assert.deepEqual(copy.spec[key], original.spec[key], key);
+      }
+      assert.equal(copy.speed, 2);
+      assert.equal(await debug(page, () => window.__quadlab.params.speed), 2);
+      assert.equal(await debug(page, () => window.__quadlab.params.limits), true);
+    });
+  });
+});

@@ -1,0 +1,188 @@
+// The lil-gui panel: it binds one plain params object and turns edits into partial specs
+// (docs/API.md merge rules: objects merge, arrays replace) handed to the `patch` handler.
+import GUI from 'lil-gui';
+
+const Q_LABELS = ['x', 'vx', 'y', 'vy', 'θ', 'ω'];
+const LOG_Q = [-2, 3]; // sliders move over log10 of the weight: 0.01 … 1000
+const LOG_R = [-3, 2];
+const DEFAULT_SEGMENT = -1; // "controller.Q": the weights used where no schedule segment applies
+const SPEEDS = { '0.25×': 0.25, '0.5×': 0.5, '1×': 1, '2×': 2, '4×': 4 };
+
+const params = {
+  scenario: 'hover',
+  controller: 'lqr',
+  segment: DEFAULT_SEGMENT,
+  q0: 0, q1: 0, q2: 0, q3: 0, q4: 0, q5: 0, // log10 Q diagonal
+  r0: 0, r1: 0, // log10 R diagonal
+  targetX: 0, targetY: 0, targetTheta: 0,
+  limits: false, uMin: 0, uMax: 6,
+  disturbance: false, magnitude: 1, period: 100, seed: 1,
+  speed: 1,
+  follow: false,
+};
+
+let spec = null; // the session's resolved spec, kept in step with every edit we send
+let handlers = {};
+let gui, controls;
+
+// Three significant digits: enough for a weight, and short in a shared URL.
+const real = (log10) => Number((10 ** log10).toPrecision(3));
+const fmt = (v) => (v >= 100 ? v.toFixed(0) : v >= 10 ? v.toFixed(1) : v >= 0.1 ? v.toFixed(2) : v.toPrecision(2));
+const clampLog = (v, [lo, hi]) => Math.min(hi, Math.max(lo, v > 0 ? Math.log10(v) : lo));
+
+function logSlider(folder, key, range, label, onChange) {
+  const c = folder.add(params, key, range[0], range[1], 0.01).onChange(onChange);
+  c.domElement.classList.add('log-slider'); // its number box (log10) is hidden by CSS
+  c.label = label;
+  return c;
+}
+
+/** handlers: scenario(name), patch(partialSpec), speed(v), command(action), push(), follow(on),
+ *  exportRun('json'|'csv'), copyLink(). */
+export function init(container, guiHandlers) {
+  handlers = guiHandlers;
+  gui = new GUI({ container, title: 'quadlab' });
+  controls = {};
+
+  const setup = gui.addFolder('Scenario');
+  controls.scenario = setup.add(params, 'scenario', ['hover']).onChange((name) => handlers.scenario(name));
+  controls.controller = setup.add(params, 'controller', ['lqr', 'tvlqr', 'ilqr'])
+    .onChange((type) => edit({ controller: { type } }));
+
+  const weights = gui.addFolder('Weights');
+  controls.segment = weights.add(params, 'segment', { 'default Q': DEFAULT_SEGMENT }).name('segment')
+    .onChange(() => load(spec));
+  controls.q = Q_LABELS.map((label, i) => logSlider(weights, `q${i}`, LOG_Q, `Q ${label}`, onWeights));
+  controls.r = [0, 1].map((i) => logSlider(weights, `r${i}`, LOG_R, `R u${i + 1}`, onWeights));
+
+  controls.target = gui.addFolder('Target');
+  controls.target.add(params, 'targetX', -5, 5, 0.05).name('x (m)').onChange(onTarget);
+  controls.target.add(params, 'targetY', -5, 5, 0.05).name('y (m)').onChange(onTarget);
+  controls.target.add(params, 'targetTheta', -7, 7, 0.01).name('θ (rad)').onChange(onTarget);
+
+  const limits = gui.addFolder('Thrust limits');
+  limits.add(params, 'limits').name('on').onChange(onLimits);
+  limits.add(params, 'uMin', -5, 10, 0.05).name('u min (N)').onChange(onLimits);
+  limits.add(params, 'uMax', 0, 20, 0.05).name('u max (N)').onChange(onLimits);
+
+  const disturbance = gui.addFolder('Disturbance');
+  disturbance.add(params, 'disturbance').name('on').onChange(onDisturbance);
+  disturbance.add(params, 'magnitude', 0, 5, 0.1).name('magnitude').onChange(onDisturbance);
+  disturbance.add(params, 'period', 10, 500, 10).name('period (steps)').onChange(onDisturbance);
+  disturbance.add(params, 'seed', 0, 9999, 1).name('seed').onChange(onDisturbance);
+
+  const run = gui.addFolder('Run');
+  const actions = {
+    play: () => handlers.command('resume'),
+    pause: () => handlers.command('pause'),
+    reset: () => handlers.command('reset'),
+    step: () => handlers.command('step'),
+    push: () => handlers.push(),
+    exportJson: () => handlers.exportRun('json'),
+    exportCsv: () => handlers.exportRun('csv'),
+    copyLink: () => handlers.copyLink(),
+  };
+  run.add(actions, 'play').name('▶ play');
+  run.add(actions, 'pause').name('❚❚ pause');
+  run.add(actions, 'step').name('→ single step');
+  run.add(actions, 'reset').name('⟲ reset');
+  run.add(actions, 'push').name('push');
+  run.add(params, 'speed', SPEEDS).name('speed').onChange((v) => handlers.speed(v));
+  run.add(params, 'follow').name('follow vehicle').onChange((on) => handlers.follow(on));
+
+  const share = gui.addFolder('Export');
+  share.add(actions, 'exportJson').name('download JSON');
+  share.add(actions, 'exportCsv').name('download CSV');
+  share.add(actions, 'copyLink').name('copy link');
+  return gui;
+}
+
+export function setScenarios(names) {
+  controls.scenario.options(names);
+}
+
+function segments() {
+  return spec?.controller?.schedule ?? [];
+}
+
+/** Shows a resolved spec in the panel (after a new session, a rejected edit, a shared link). */
+export function load(nextSpec, { scenario, speed, fresh = false } = {}) {
+  spec = nextSpec;
+  if (scenario) params.scenario = scenario;
+  if (speed) params.speed = speed;
+  const ctl = spec.controller;
+  params.controller = ctl.type;
+
+  const options = { 'default Q': DEFAULT_SEGMENT };
+  segments().forEach((s, i) => (options[`${i + 1}: steps ${s.from}–${s.to}`] = i));
+  // A new session starts on its first segment; later loads keep the user's pick when it exists.
+  if (fresh || params.segment >= segments().length) params.segment = segments().length ? 0 : DEFAULT_SEGMENT;
+  controls.segment.options(options);
+  controls.segment.show(segments().length > 0);
+
+  const segment = segments()[params.segment];
+  const Q = segment?.Q ?? ctl.Q;
+  Q.forEach((v, i) => (params[`q${i}`] = clampLog(v, LOG_Q)));
+  ctl.R.forEach((v, i) => (params[`r${i}`] = clampLog(v, LOG_R)));
+  const target = segment?.target ?? spec.reference?.target;
+  const editable = Boolean(segment) || spec.reference?.type === 'setpoint';
+  controls.target.show(editable && Boolean(target));
+  if (target) [params.targetX, params.targetY, params.targetTheta] = [target[0], target[2], target[4]];
+
+  const first = (v) => (Array.isArray(v) ? v[0] : v);
+  params.limits = ctl.u_min !== null || ctl.u_max !== null;
+  if (ctl.u_min !== null) params.uMin = first(ctl.u_min);
+  if (ctl.u_max !== null) params.uMax = first(ctl.u_max);
+
+  const d = spec.disturbance;
+  Object.assign(params, { disturbance: d.enabled, magnitude: d.magnitude, period: d.period_steps, seed: d.seed });
+
+  gui.controllersRecursive().forEach((c) => c.updateDisplay());
+  labelWeights(Q, ctl.R);
+}
+
+// The slider runs over log10; its label shows the real weight.
+function labelWeights(Q, R) {
+  controls.q.forEach((c, i) => c.name(`${c.label} = ${fmt(Q[i])}`));
+  controls.r.forEach((c, i) => c.name(`${c.label} = ${fmt(R[i])}`));
+}
+
+function onWeights() {
+  const Q = Q_LABELS.map((_, i) => real(params[`q${i}`]));
+  const R = [real(params.r0), real(params.r1)];
+  labelWeights(Q, R);
+  const i = params.segment;
+  if (segments()[i]) {
+    edit({ controller: { R, schedule: segments().map((s, k) => (k === i ? { ...s, Q } : s)) } });
+  } else {
+    edit({ controller: { Q, R } });
+  }
+}
+
+function onTarget() {
+  const withPose = (z) => z.map((v, k) => ({ 0: params.targetX, 2: params.targetY, 4: params.targetTheta })[k] ?? v);
+  const i = params.segment;
+  if (segments()[i]) {
+    edit({ controller: { schedule: segments().map((s, k) => (k === i ? { ...s, target: withPose(s.target) } : s)) } });
+  } else {
+    edit({ reference: { target: withPose(spec.reference.target) } });
+  }
+}
+
+function onLimits() {
+  edit({ controller: { u_min: params.limits ? params.uMin : null, u_max: params.limits ? params.uMax : null } });
+}
+
+function onDisturbance() {
+  edit({
+    disturbance: { enabled: params.disturbance, magnitude: params.magnitude, period_steps: params.period, seed: params.seed },
+  });
+}
+
+// Keep our copy of the spec current so the next edit (e.g. of another segment) builds on it.
+function edit(patch) {
+  for (const [key, value] of Object.entries(patch)) spec[key] = { ...spec[key], ...value };
+  handlers.patch(patch);
+}
+
+export { params };

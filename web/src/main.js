@@ -1,0 +1,285 @@
+// Wires the page together: the URL's settings → a live session → its events into the run log,
+// the scene, the plots and the status bar; panel edits → coalesced PATCHes.
+import './style.css';
+import * as api from './api.js';
+import { Session, mergeSpec } from './session.js';
+import { RunLog } from './state.js';
+import * as scene from './scene.js';
+import * as plots from './plots.js';
+import * as gui from './gui.js';
+import * as status from './status.js';
+import { readUrlState, writeUrlState } from './url.js';
+import { toCsv, toJson, download } from './export.js';
+
+const log = new RunLog();
+const app = {
+  scenario: 'hover',
+  speed: 1,
+  overrides: {}, // accepted edits on top of the scenario defaults: what the URL stores
+  spec: null, // the session's resolved spec
+  plan: null,
+  run: null, // the latest status event
+  cost: { version: 0, revision: null, iterations: [], costs: [] },
+  solves: { version: 0, revisions: [], ms: [] },
+  edits: new Map(), // revision → time of the edit that produced it (for the latency figure)
+  drawn: { revision: -1, time: 0 }, // the newest plan on screen
+  warned: new Set(), // revisions whose non-converged status was already announced
+  metrics: { planLatency: [], firstFrameMs: null, fps: 0 },
+};
+
+const session = new Session({
+  view: (view) => status.showRun(view, log.dropped),
+  frame: onFrame,
+  plan: onPlan,
+  solver: onSolver,
+  status: onStatus,
+  serverError: (e) => status.toast('error', `Re-solve of revision ${e.revision} failed: ${e.message}`),
+  connection: status.setConnection,
+  failure: onFailure,
+  patched: onPatched,
+});
+
+function refreshPlots() {
+  const model = app.spec?.model;
+  const ctl = app.spec?.controller;
+  const first = (v) => (Array.isArray(v) ? v[0] : v);
+  plots.update({
+    log,
+    live: app.run?.status === 'running',
+    limits: {
+      hover: model ? (model.mass * model.gravity) / 2 : null,
+      uMin: first(ctl?.u_min ?? null),
+      uMax: first(ctl?.u_max ?? null),
+    },
+    cost: app.cost,
+    solves: app.solves,
+  });
+}
+
+// After the log was cleared: an empty trail and charts.
+function redrawRun() {
+  scene.showTrail(log);
+  refreshPlots();
+}
+
+function onFrame(frame) {
+  log.add(frame);
+  const last = log.last;
+  if (!last) return;
+  scene.showVehicle(last.z, last.u, last.zDes);
+  scene.showTrail(log);
+  refreshPlots();
+  if (app.metrics.firstFrameMs === null) app.metrics.firstFrameMs = performance.now();
+}
+
+function onPlan(plan) {
+  app.plan = plan;
+  if (plan.z?.length) scene.showPlan(plan);
+  const history = plan.solver.cost_history ?? [];
+  app.cost = { version: app.cost.version + 1, revision: plan.revision, iterations: history.map((_, i) => i), costs: history };
+  // One point per revision: a reconnect resends the current plan.
+  const { revisions, ms } = app.solves;
+  if (revisions.at(-1) === plan.revision) ms[ms.length - 1] = plan.solver.solve_ms;
+  else if (!(revisions.at(-1) > plan.revision)) {
+    revisions.push(plan.revision);
+    ms.push(plan.solver.solve_ms);
+  }
+  app.solves.version++;
+  status.showSolver(plan);
+  if (plan.solver.status !== 'converged' && !app.warned.has(plan.revision)) {
+    app.warned.add(plan.revision);
+    status.toast('warn', `${plan.controller} did not converge (revision ${plan.revision}): ${plan.solver.status} after ${plan.solver.iterations} iterations`);
+  }
+  refreshPlots();
+}
+
+// Live iLQR progress: the cost chart grows while the solver works.
+function onSolver(ev) {
+  if (ev.revision !== app.cost.revision || ev.iteration <= (app.cost.iterations.at(-1) ?? -1)) {
+    app.cost = { version: app.cost.version, revision: ev.revision, iterations: [], costs: [] };
+  }
+  app.cost.iterations.push(ev.iteration);
+  app.cost.costs.push(ev.cost);
+  app.cost.version++;
+  status.showSolving(ev);
+  refreshPlots();
+}
+
+// A status far behind the newest step means the run started over (on_end: loop); status events
+// may lag the frames a little, hence the margin.
+const LOOP_MARGIN_STEPS = 100;
+
+function onStatus(run) {
+  const changed = run.status !== app.run?.status;
+  app.run = run;
+  if (log.syncStep(run.step + LOOP_MARGIN_STEPS)) redrawRun();
+  status.showRun(run, log.dropped);
+  if (changed) refreshPlots(); // rolling window while running, whole run otherwise
+}
+
+function onPlanDrawn(revision, time) {
+  app.drawn = { revision, time };
+  for (const [rev, editTime] of app.edits) {
+    if (rev > revision) continue;
+    app.metrics.planLatency.push({ scenario: app.scenario, revision: rev, ms: time - editTime });
+    app.edits.delete(rev);
+  }
+}
+
+function onPatched(patch, revision, editTime) {
+  if (patch.spec) app.overrides = mergeSpec(app.overrides, patch.spec);
+  if (patch.speed) app.speed = patch.speed;
+  writeUrlState(app);
+  if (!patch.spec) return;
+  // The plan may have been drawn before the PATCH's answer arrived.
+  if (app.drawn.revision >= revision) {
+    app.metrics.planLatency.push({ scenario: app.scenario, revision, ms: app.drawn.time - editTime });
+  } else {
+    app.edits.set(revision, editTime);
+  }
+}
+
+async function onFailure(err, what) {
+  status.toast('error', status.describe(err, what));
+  if (err.code === 'not_found') return start(app.scenario, app.overrides, app.speed); // session lost
+  // A rejected edit changed nothing on the server: show the server's truth again.
+  try {
+    const view = await api.getSession(session.id);
+    app.spec = view.spec;
+    gui.load(view.spec);
+    scene.showReference(view.spec);
+    refreshPlots();
+  } catch (e) {
+    status.toast('error', status.describe(e, 'could not reload the session'));
+  }
+}
+
+function bounds(spec) {
+  const points = [[spec.initial_state[0], spec.initial_state[2]]];
+  const ref = spec.reference;
+  if (ref.type === 'circle') points.push([-ref.radius, -ref.radius], [ref.radius, ref.radius]);
+  if (ref.target) points.push([ref.target[0], ref.target[2]]);
+  for (const s of spec.controller.schedule ?? []) points.push([s.target[0], s.target[2]]);
+  const xs = points.map((p) => p[0]);
+  const ys = points.map((p) => p[1]);
+  return [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)];
+}
+
+async function start(scenario, overrides, speed) {
+  Object.assign(app, { scenario, overrides, speed, plan: null, run: null });
+  app.cost = { version: app.cost.version + 1, revision: null, iterations: [], costs: [] };
+  app.solves = { version: app.solves.version + 1, revisions: [], ms: [] };
+  app.edits.clear();
+  app.drawn = { revision: -1, time: 0 };
+  log.clear();
+  redrawRun();
+  try {
+    const view = await session.start(mergeSpec({ scenario }, overrides), speed);
+    app.spec = view.spec;
+  } catch (err) {
+    status.toast('error', status.describe(err, `could not start ${scenario}`));
+    if (err.code === 'session_limit') setTimeout(() => start(scenario, overrides, speed), (err.retryAfter ?? 2) * 1000);
+    else if (Object.keys(overrides).length) start(scenario, {}, speed); // a bad link: fall back to defaults
+    return;
+  }
+  gui.load(app.spec, { scenario, speed, fresh: true });
+  scene.setVehicleModel(app.spec.model.arm);
+  scene.showReference(app.spec);
+  scene.frame(bounds(app.spec));
+  writeUrlState(app);
+  refreshPlots();
+}
+
+function pushRandom() {
+  // 1 m/s in a random direction: enough to see the controller recover.
+  const a = Math.random() * 2 * Math.PI;
+  session.command('push', [Math.cos(a), Math.sin(a), 0]);
+}
+
+function exportRun(kind) {
+  const name = `quadlab-${app.scenario}-${new Date().toISOString().replace(/[:.]/g, '-')}`;
+  if (kind === 'csv') download(`${name}.csv`, toCsv(log), 'text/csv');
+  else download(`${name}.json`, toJson(log, app), 'application/json');
+}
+
+async function copyLink() {
+  try {
+    await navigator.clipboard.writeText(window.location.href);
+    status.toast('info', 'Link copied: it reopens this run with these settings.');
+  } catch {
+    status.toast('info', `Copy this link: ${window.location.href}`);
+  }
+}
+
+function sampleFps() {
+  let last = scene.stats().renders;
+  setInterval(() => {
+    const now = scene.stats().renders;
+    app.metrics.fps = now - last;
+    last = now;
+  }, 1000);
+}
+
+async function main() {
+  status.init(document);
+  window.addEventListener('error', (e) => status.toast('error', `Unexpected error: ${e.message}`));
+  window.addEventListener('unhandledrejection', (e) => status.toast('error', `Unexpected error: ${e.reason?.message ?? e.reason}`));
+
+  scene.init(document.querySelector('#scene'), { onPush: (impulse) => session.command('push', impulse), onPlanDrawn });
+  plots.init(document);
+  gui.init(document.querySelector('#controls'), {
+    scenario: (name) => start(name, {}, app.speed),
+    patch: (spec) => {
+      session.patch({ spec });
+      scene.showReference(app.spec);
+      refreshPlots();
+    },
+    speed: (speed) => session.patch({ speed }),
+    command: async (action) => {
+      if (action === 'reset') log.markRestart();
+      const view = await session.command(action);
+      // Paused, the new run may send no step yet: drop the old one now.
+      if (view && action === 'reset' && log.restartPending && log.syncStep(view.step)) redrawRun();
+    },
+    push: pushRandom,
+    follow: scene.setFollow,
+    exportRun,
+    copyLink,
+  });
+  window.addEventListener('pagehide', () => session.stop());
+  sampleFps();
+
+  let wanted = { scenario: null, speed: 1, overrides: {} };
+  try {
+    wanted = readUrlState();
+  } catch (err) {
+    status.toast('error', err.message);
+  }
+  try {
+    const { scenarios } = await api.scenarios();
+    gui.setScenarios(scenarios.map((s) => s.name));
+    const names = scenarios.map((s) => s.name);
+    if (wanted.scenario && !names.includes(wanted.scenario)) {
+      status.toast('error', `Unknown scenario "${wanted.scenario}" in the link; showing ${names[0]}.`);
+      wanted = { ...wanted, scenario: null, overrides: {} };
+    }
+    await start(wanted.scenario ?? (names.includes('hover') ? 'hover' : names[0]), wanted.overrides, wanted.speed);
+  } catch (err) {
+    status.toast('error', status.describe(err, 'could not load the scenarios'));
+  }
+}
+
+// Debug and test hooks: read-only views of what the page holds.
+window.__quadlab = {
+  app,
+  log,
+  get sessionId() {
+    return session.id;
+  },
+  params: gui.params,
+  worldToClient: scene.worldToClient,
+  sceneStats: scene.stats,
+  plotLengths: plots.lengths,
+};
+
+main();

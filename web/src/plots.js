@@ -1,0 +1,133 @@
+// uPlot charts of the run (time on x, cursors synced) and of the solver (cost per iteration,
+// solve time per re-solve). Data is columnar; setData runs once per animation frame at most.
+import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
+
+const WINDOW_S = 10; // rolling window while flying; the whole run is shown when paused
+const SYNC_KEY = 'quadlab-time';
+const DASH = [6, 4];
+const AXIS = { stroke: '#8a9aa9', grid: { stroke: '#1e2731', width: 1 }, ticks: { stroke: '#2a3643', width: 1 } };
+
+const line = (label, stroke, extra = {}) => ({ label, stroke, width: 1.5, points: { show: false }, ...extra });
+const ref = (label, stroke) => line(label, stroke, { dash: DASH, width: 1 });
+const constant = (n, value) => new Array(n).fill(value ?? null);
+// A flat signal (hover at rest) gets a ±0.5 band instead of uPlot's 0…100 default.
+const yRange = (u, min, max) => (max - min < 1e-6 ? [min - 0.5, max + 0.5] : uPlot.rangeNum(min, max, 0.1, true));
+const sci = (u, values) => values.map((v) => (v == null ? '' : v.toExponential(0)));
+
+// Each time chart: its series and how to cut its columns out of the RunLog from index i0.
+const TIME_CHARTS = [
+  {
+    id: 'position',
+    series: [line('x (m)', '#4fc3f7'), ref('x ref', '#4fc3f7'), line('y (m)', '#ffb74d'), ref('y ref', '#ffb74d')],
+    columns: (log, i0) => [log.z[0], log.zDes[0], log.z[2], log.zDes[2]].map((c) => c.slice(i0)),
+  },
+  {
+    id: 'attitude',
+    series: [line('θ (rad)', '#c77dff'), ref('θ ref', '#c77dff')],
+    columns: (log, i0) => [log.z[4], log.zDes[4]].map((c) => c.slice(i0)),
+  },
+  {
+    id: 'velocity',
+    series: [line('vx (m/s)', '#4fc3f7'), line('vy (m/s)', '#ffb74d'), line('ω (rad/s)', '#c77dff')],
+    columns: (log, i0) => [log.z[1], log.z[3], log.z[5]].map((c) => c.slice(i0)),
+  },
+  {
+    id: 'thrust',
+    series: [
+      line('u1 (N)', '#ff8a3d'),
+      line('u2 (N)', '#3db8ff'),
+      ref('hover mg/2', '#8fd16a'),
+      ref('u min', '#ef5350'),
+      ref('u max', '#ef5350'),
+    ],
+    columns: (log, i0, { hover, uMin, uMax }) => {
+      const n = log.length - i0;
+      return [log.u[0].slice(i0), log.u[1].slice(i0), constant(n, hover), constant(n, uMin), constant(n, uMax)];
+    },
+  },
+];
+
+const charts = new Map(); // id → {plot, box}
+let model = null;
+let frameRequested = false;
+let drawn = { version: -1, live: null, cost: -1, solves: -1 };
+
+function makeChart(box, options, data) {
+  const plot = new uPlot({ ...options, width: box.clientWidth, height: 100 }, data, box);
+  const fit = () => {
+    const legend = plot.root.querySelector('.u-legend')?.offsetHeight ?? 0;
+    plot.setSize({ width: box.clientWidth, height: Math.max(60, box.clientHeight - legend - 4) });
+  };
+  new ResizeObserver(fit).observe(box);
+  fit();
+  return plot;
+}
+
+/** Builds the charts inside elements found by id: chart-position, chart-attitude, ... */
+export function init(root) {
+  for (const chart of TIME_CHARTS) {
+    const box = root.querySelector(`#chart-${chart.id}`);
+    const options = {
+      scales: { x: { time: false }, y: { range: yRange } },
+      cursor: { sync: { key: SYNC_KEY } },
+      axes: [AXIS, { ...AXIS, size: 44 }],
+      series: [{ label: 't (s)', value: (u, v) => (v == null ? '–' : v.toFixed(2)) }, ...chart.series],
+    };
+    const empty = [[], ...chart.series.map(() => [])];
+    charts.set(chart.id, { plot: makeChart(box, options, empty), chart });
+  }
+  charts.set('cost', {
+    plot: makeChart(root.querySelector('#chart-cost'), {
+      scales: { x: { time: false }, y: { distr: 3 } }, // log scale: cost falls over decades
+      axes: [AXIS, { ...AXIS, size: 48, values: sci }],
+      series: [{ label: 'iteration' }, line('iLQR cost', '#8fd16a', { points: { show: true, size: 4 } })],
+    }, [[], []]),
+  });
+  charts.set('solves', {
+    plot: makeChart(root.querySelector('#chart-solves'), {
+      scales: { x: { time: false } },
+      axes: [AXIS, { ...AXIS, size: 44 }],
+      series: [{ label: 'revision' }, line('solve (ms)', '#ffd54a', { points: { show: true, size: 5 } })],
+    }, [[], []]),
+  });
+}
+
+/**
+ * model: {log (RunLog), live (rolling window?), limits: {hover, uMin, uMax},
+ *         cost: {version, iterations[], costs[]}, solves: {version, revisions[], ms[]}}.
+ * Redraws on the next animation frame, only what changed.
+ */
+export function update(next) {
+  model = next;
+  if (frameRequested) return;
+  frameRequested = true;
+  requestAnimationFrame(draw);
+}
+
+function draw() {
+  frameRequested = false;
+  const { log, live, limits, cost, solves } = model;
+  if (log.version !== drawn.version || live !== drawn.live) {
+    const tLast = log.length ? log.t[log.length - 1] : 0;
+    const i0 = live ? log.indexAtTime(tLast - WINDOW_S) : 0;
+    const t = log.t.slice(i0);
+    for (const chart of TIME_CHARTS) charts.get(chart.id).plot.setData([t, ...chart.columns(log, i0, limits)]);
+    drawn = { ...drawn, version: log.version, live };
+  }
+  if (cost.version !== drawn.cost) {
+    // A log scale cannot show cost ≤ 0 (an exact fit); drop such points.
+    const keep = cost.costs.map((c, i) => (c > 0 ? i : -1)).filter((i) => i >= 0);
+    charts.get('cost').plot.setData([keep.map((i) => cost.iterations[i]), keep.map((i) => cost.costs[i])]);
+    drawn.cost = cost.version;
+  }
+  if (solves.version !== drawn.solves) {
+    charts.get('solves').plot.setData([solves.revisions, solves.ms]);
+    drawn.solves = solves.version;
+  }
+}
+
+/** Points per time chart, for tests. */
+export function lengths() {
+  return Object.fromEntries([...charts].map(([id, { plot }]) => [id, plot.data[0].length]));
+}
