@@ -4,7 +4,7 @@ import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import {
   PNG, clickButton, clickSlider, controller, debug, launchBrowser, openDashboard, screenshotPath,
-  selectOption, sessionView, setCheckbox, sleep, startServer, waitForRun,
+  selectOption, sessionView, setCheckbox, sleep, startRelay, startServer, waitForRun,
 } from './harness.mjs';
 
 const TWO_PI = 2 * Math.PI;
@@ -22,8 +22,8 @@ after(async () => {
 });
 
 /** Opens a fresh tab per test (one EventSource each) and closes it after `body`. */
-async function withPage(hash, body) {
-  const page = await openDashboard(browser.context, `${server.url}/${hash}`);
+async function withPage(hash, body, { base = server.url, expectedErrors } = {}) {
+  const page = await openDashboard(browser.context, `${base}/${hash}`, { expectedErrors });
   try {
     await body(page);
     assert.deepEqual(page.problems, [], 'console errors or uncaught exceptions');
@@ -74,6 +74,9 @@ describe('quadlab dashboard', () => {
       const rotor2 = matches(png, [0x3d, 0xb8, 0xff], cx, cy, 0.35 * pxPerM);
       assert.ok(rotor1.length > 5 && rotor2.length > 5, `rotor pixels: u1 ${rotor1.length}, u2 ${rotor2.length}`);
       assert.ok(meanX(rotor1) > cx && meanX(rotor2) < cx, 'u1 at body +x');
+      // Paused, the charts show the whole run rather than the rolling window.
+      const [steps, lengths] = await debug(page, () => [window.__quadlab.log.length, window.__quadlab.plotLengths()]);
+      assert.equal(lengths.position, steps);
       await page.screenshot({ path: screenshotPath('hover-paused') });
     });
   });
@@ -123,6 +126,15 @@ describe('quadlab dashboard', () => {
       assert.ok(costPoints > 1, 'the cost chart shows the iterations');
       const segment = await controller(page, 'segment').isVisible();
       assert.ok(segment, 'a scheduled scenario offers the segment picker');
+
+      // A weight change re-solves; iLQR streams its iterations while it works.
+      const events = await debug(page, () => window.__quadlab.app.metrics.solverEvents);
+      await clickSlider(page, 'Q θ', 0.7);
+      await page.waitForFunction((rev) => window.__quadlab.app.plan.revision > rev, plan.revision, { timeout: 30_000 });
+      const after = await debug(page, () => ({ events: window.__quadlab.app.metrics.solverEvents, plan: window.__quadlab.app.plan }));
+      assert.ok(after.events > events, 'solver events arrived during the re-solve');
+      const view = await sessionView(server.url, page);
+      assert.ok(view.spec.controller.schedule[0].Q[4] > 10, `segment 1 Q θ = ${view.spec.controller.schedule[0].Q[4]}`);
       await sleep(1500);
       await page.screenshot({ path: screenshotPath('flip') });
     });
@@ -225,6 +237,74 @@ describe('quadlab dashboard', () => {
       assert.equal(copy.speed, 2);
       assert.equal(await debug(page, () => window.__quadlab.params.speed), 2);
       assert.equal(await debug(page, () => window.__quadlab.params.limits), true);
+    });
+  });
+
+  test('a dropped connection reconnects without duplicating frames', async () => {
+    const relay = await startRelay(server.url);
+    try {
+      await withPage('#scenario=hover', async (page) => {
+        const streams = [];
+        page.on('request', (req) => req.url().endsWith('/events') && streams.push(req.url()));
+        await sleep(500);
+        const before = (await lastState(page)).n;
+        relay.dropAll();
+        await page.waitForFunction(() => document.querySelector('#status-connection').dataset.state === 'reconnecting', null, { timeout: 5000 });
+        await page.waitForFunction(() => document.querySelector('#status-connection').dataset.state === 'open', null, { timeout: 15_000 });
+        await page.waitForFunction((n0) => window.__quadlab.log.last.n > n0 + 100, before, { timeout: 10_000 });
+        const log = await debug(page, () => ({ n: window.__quadlab.log.n, duplicates: window.__quadlab.log.duplicates, dropped: window.__quadlab.log.dropped }));
+        assert.ok(log.n.every((n, i) => i === 0 || n > log.n[i - 1]), 'no step twice, in order');
+        const gaps = log.n.filter((n, i) => i > 0 && n !== log.n[i - 1] + 1).length;
+        console.log(`reconnect: ${streams.length} new stream(s), ${log.duplicates} replayed steps ignored, ${gaps} gaps, ${log.dropped} dropped by the server`);
+        assert.equal(streams.length, 1, 'one new EventSource after the drop');
+      }, { base: relay.url, expectedErrors: [/ERR_CONNECTION|net::ERR_/] });
+    } finally {
+      await relay.close();
+    }
+  });
+
+  test('a rejected spec is shown to the user, and the page falls back to the defaults', async () => {
+    const bad = encodeURIComponent(JSON.stringify({ controller: { R: [-1, 1] } }));
+    await withPage(`#scenario=hover&spec=${bad}`, async (page) => {
+      const toast = page.locator('#toasts .toast-error').first();
+      await toast.waitFor({ state: 'visible', timeout: 5000 });
+      const text = await toast.textContent();
+      assert.match(text, /invalid_field/, text);
+      assert.match(text, /R/, 'names the field');
+      const view = await sessionView(server.url, page);
+      assert.ok(view.spec.controller.R.every((r) => r > 0), 'running on the defaults');
+      await page.screenshot({ path: screenshotPath('error-toast') });
+    }, { expectedErrors: [/status of 422/] });
+  });
+
+  test('a non-converging iLQR shows its status', async () => {
+    const spec = encodeURIComponent(JSON.stringify({ controller: { max_iterations: 1 } }));
+    await withPage(`#scenario=flip&spec=${spec}`, async (page) => {
+      const plan = await debug(page, () => window.__quadlab.app.plan);
+      assert.notEqual(plan.solver.status, 'converged');
+      const pill = page.locator('#status-solver');
+      assert.match(await pill.textContent(), new RegExp(plan.solver.status));
+      await page.locator('#toasts .toast-warn', { hasText: 'did not converge' }).waitFor({ timeout: 5000 });
+    });
+  });
+
+  test('the layout fills 1280×720 and larger windows; charts resize', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      const measure = () => debug(page, () => ({
+        overflow: document.documentElement.scrollWidth > innerWidth || document.documentElement.scrollHeight > innerHeight,
+        charts: [...document.querySelectorAll('.chart')].map((c) => c.querySelector('canvas').getBoundingClientRect().width),
+        scene: document.querySelector('#scene canvas').getBoundingClientRect().width,
+      }));
+      const small = await measure();
+      assert.equal(small.overflow, false, 'no scrollbars at 1280×720');
+      await page.setViewportSize({ width: 1920, height: 1080 });
+      await sleep(500);
+      const large = await measure();
+      assert.equal(large.overflow, false);
+      assert.ok(large.scene > small.scene, 'the scene grows');
+      large.charts.forEach((w, i) => assert.ok(w > small.charts[i], `chart ${i} grows: ${small.charts[i]} → ${w}`));
+      await page.screenshot({ path: screenshotPath('layout-1920') });
+      await page.setViewportSize({ width: 1280, height: 720 });
     });
   });
 });

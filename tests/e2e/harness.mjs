@@ -82,6 +82,33 @@ export async function startServer() {
   };
 }
 
+/**
+ * A TCP relay in front of the server, so a test can cut every open connection (dropAll) and
+ * watch the page reconnect. Returns {url, dropAll(), close()}.
+ */
+export async function startRelay(targetUrl) {
+  const target = new URL(targetUrl);
+  const sockets = new Set();
+  const relay = net.createServer((client) => {
+    const upstream = net.connect(Number(target.port), target.hostname);
+    for (const [a, b] of [[client, upstream], [upstream, client]]) {
+      sockets.add(a);
+      a.on('close', () => sockets.delete(a));
+      a.on('error', () => b.destroy());
+      a.pipe(b);
+    }
+  });
+  const port = await new Promise((resolve) => relay.listen(0, '127.0.0.1', () => resolve(relay.address().port)));
+  return {
+    url: `http://127.0.0.1:${port}`,
+    dropAll: () => sockets.forEach((s) => s.destroy()),
+    close: () => new Promise((resolve) => {
+      sockets.forEach((s) => s.destroy());
+      relay.close(resolve);
+    }),
+  };
+}
+
 /** Chromium with a fresh profile directory, removed again by close(). */
 export async function launchBrowser() {
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), 'quadlab-e2e-'));
@@ -108,11 +135,12 @@ const IGNORED_CONSOLE = [/GPU stall due to ReadPixels/];
  * Opens the dashboard in a new tab and waits until a session streams frames and has a plan.
  * page.problems collects console errors and uncaught exceptions.
  */
-export async function openDashboard(context, url) {
+export async function openDashboard(context, url, { expectedErrors = [] } = {}) {
   const page = await context.newPage();
   page.problems = [];
+  const ignored = [...IGNORED_CONSOLE, ...expectedErrors];
   page.on('console', (msg) => {
-    if (msg.type() === 'error' && !IGNORED_CONSOLE.some((re) => re.test(msg.text()))) page.problems.push(`console: ${msg.text()}`);
+    if (msg.type() === 'error' && !ignored.some((re) => re.test(msg.text()))) page.problems.push(`console: ${msg.text()}`);
   });
   page.on('pageerror', (err) => page.problems.push(`pageerror: ${err.message}`));
   await page.goto(url);
@@ -181,7 +209,7 @@ export function report(name, value, unit = '') {
   const figures = fs.existsSync(file) ? JSON.parse(fs.readFileSync(file, 'utf8')) : {};
   figures[name] = { value, unit };
   fs.writeFileSync(file, `${JSON.stringify(figures, null, 2)}\n`);
-  console.log(`# figure: ${name} = ${typeof value === 'number' ? value.toFixed(1) : JSON.stringify(value)} ${unit}`);
+  console.log(`figure: ${name} = ${typeof value === 'number' ? value.toFixed(1) : JSON.stringify(value)} ${unit}`);
 }
 
 export const screenshotPath = (name) => path.join(OUTPUT, `${name}.png`);

@@ -24,7 +24,7 @@ const app = {
   edits: new Map(), // revision → time of the edit that produced it (for the latency figure)
   drawn: { revision: -1, time: 0 }, // the newest plan on screen
   warned: new Set(), // revisions whose non-converged status was already announced
-  metrics: { planLatency: [], firstFrameMs: null, fps: 0 },
+  metrics: { planLatency: [], firstFrameMs: null, fps: 0, solverEvents: 0 },
 };
 
 const session = new Session({
@@ -95,6 +95,7 @@ function onPlan(plan) {
 
 // Live iLQR progress: the cost chart grows while the solver works.
 function onSolver(ev) {
+  app.metrics.solverEvents++;
   if (ev.revision !== app.cost.revision || ev.iteration <= (app.cost.iterations.at(-1) ?? -1)) {
     app.cost = { version: app.cost.version, revision: ev.revision, iterations: [], costs: [] };
   }

@@ -1,0 +1,117 @@
+// Figures of the dashboard, measured against the real server and printed (not asserted as
+// timings): frame rate while streaming, slider-to-plan delay, load time, bundle size. Also makes
+// docs/dashboard.png, the screenshot the README shows.
+import { after, before, describe, test } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import zlib from 'node:zlib';
+import {
+  REPO, WEB_ROOT, clickSlider, debug, launchBrowser, openDashboard, report, screenshotPath, selectOption,
+  sleep, startServer, waitForRun,
+} from './harness.mjs';
+
+let server;
+let browser;
+
+before(async () => {
+  server = await startServer();
+  browser = await launchBrowser();
+});
+
+after(async () => {
+  await browser?.close();
+  await server?.stop();
+});
+
+const median = (xs) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
+
+/** Moves a Q slider `count` times and returns the edit → plan-on-screen delays (ms). */
+async function planDelays(page, count) {
+  const delays = [];
+  for (let i = 0; i < count; i++) {
+    const { revision } = await debug(page, () => window.__quadlab.app.plan);
+    const seen = await debug(page, () => window.__quadlab.app.metrics.planLatency.length);
+    await clickSlider(page, i % 2 ? 'Q x' : 'Q y', 0.45 + 0.05 * i);
+    await page.waitForFunction(([rev, n]) => window.__quadlab.app.plan.revision > rev
+      && window.__quadlab.app.metrics.planLatency.length > n, [revision, seen], { timeout: 15_000 });
+    delays.push(...(await debug(page, (n) => window.__quadlab.app.metrics.planLatency.slice(n).map((m) => m.ms), seen)));
+    await sleep(200);
+  }
+  return delays;
+}
+
+describe('dashboard figures', () => {
+  test('bundle size', () => {
+    const assets = path.join(WEB_ROOT, 'assets');
+    let raw = 0;
+    let gzip = 0;
+    for (const name of fs.readdirSync(assets)) {
+      const bytes = fs.readFileSync(path.join(assets, name));
+      raw += bytes.length;
+      gzip += zlib.gzipSync(bytes).length;
+    }
+    report('bundle size (JS + CSS)', raw / 1024, 'KiB');
+    report('bundle size gzip', gzip / 1024, 'KiB');
+    assert.ok(raw > 0);
+  });
+
+  test('page load and frame rate while streaming', async () => {
+    const page = await openDashboard(browser.context, `${server.url}/#scenario=circle`);
+    try {
+      const load = await debug(page, () => {
+        const nav = performance.getEntriesByType('navigation')[0];
+        return { dom: nav.domContentLoadedEventEnd, load: nav.loadEventEnd, frame: window.__quadlab.app.metrics.firstFrameMs };
+      });
+      report('page load: DOMContentLoaded', load.dom, 'ms');
+      report('page load: load event', load.load, 'ms');
+      report('page load: first streamed frame on screen', load.frame, 'ms');
+
+      const start = await debug(page, () => ({ ...window.__quadlab.sceneStats(), t: performance.now(), n: window.__quadlab.log.length }));
+      await sleep(5000);
+      const end = await debug(page, () => ({ ...window.__quadlab.sceneStats(), t: performance.now(), n: window.__quadlab.log.length }));
+      const seconds = (end.t - start.t) / 1000;
+      report('scene renders per second while streaming', (end.renders - start.renders) / seconds, 'fps');
+      report('animation loop ticks per second', (end.ticks - start.ticks) / seconds, 'Hz');
+      report('sim steps received per second', (end.n - start.n) / seconds, 'steps/s');
+      assert.ok(end.renders > start.renders);
+      assert.deepEqual(page.problems, []);
+    } finally {
+      await page.close();
+    }
+  });
+
+  for (const scenario of ['hover', 'circle', 'flip']) {
+    test(`slider change → updated plan on screen: ${scenario}`, async () => {
+      const page = await openDashboard(browser.context, `${server.url}/#scenario=${scenario}`);
+      try {
+        const delays = await planDelays(page, 5);
+        report(`plan delay ${scenario} (median of ${delays.length})`, median(delays), 'ms');
+        report(`plan delay ${scenario} (max)`, Math.max(...delays), 'ms');
+        assert.ok(delays.length >= 5);
+        assert.deepEqual(page.problems, []);
+      } finally {
+        await page.close();
+      }
+    });
+  }
+
+  test('docs/dashboard.png: the flip in flight', async () => {
+    const page = await openDashboard(browser.context, `${server.url}/#scenario=hover`);
+    try {
+      await selectOption(page, 'scenario', 'flip');
+      await waitForRun(page, 'flip');
+      // Mid-flip: the vehicle is near the top of its loop around t = 4.6 s.
+      await page.waitForFunction(() => window.__quadlab.log.last.t > 4.6, null, { timeout: 20_000 });
+      const file = path.join(REPO, 'docs/dashboard.png');
+      await page.screenshot({ path: file });
+      fs.copyFileSync(file, screenshotPath('dashboard'));
+      const kib = fs.statSync(file).size / 1024;
+      report('docs/dashboard.png size', kib, 'KiB');
+      assert.ok(kib < 200, `docs/dashboard.png is ${kib.toFixed(0)} KiB`);
+      assert.deepEqual(page.problems, []);
+    } finally {
+      await page.close();
+    }
+  });
+});
