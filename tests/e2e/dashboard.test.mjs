@@ -307,4 +307,28 @@ describe('quadlab dashboard', () => {
       await page.setViewportSize({ width: 1280, height: 720 });
     });
   });
+
+  test('pause, single step and reset', async () => {
+    await withPage('#scenario=circle', async (page) => {
+      await sleep(800);
+      await clickButton(page, 'pause');
+      await page.waitForFunction(() => window.__quadlab.app.run?.status === 'paused');
+      await sleep(400);
+      const n0 = (await lastState(page)).n;
+      await clickButton(page, 'single step');
+      await page.waitForFunction((n) => window.__quadlab.log.last.n === n + 1, n0, { timeout: 5000 });
+      await sleep(400);
+      assert.equal((await lastState(page)).n, n0 + 1, 'one step, then still paused');
+      await clickButton(page, 'reset');
+      await page.waitForFunction((n) => !window.__quadlab.log.last || window.__quadlab.log.last.n < n, n0, { timeout: 5000 });
+      const view = await sessionView(server.url, page);
+      assert.equal(view.step, 0);
+      await clickButton(page, 'play');
+      await page.waitForFunction(() => window.__quadlab.log.length > 30, null, { timeout: 5000 });
+      const log = await debug(page, () => ({ n: window.__quadlab.log.n, x: window.__quadlab.log.z[0] }));
+      assert.ok(log.n[0] <= 5, `the log restarts with the run (first n ${log.n[0]})`);
+      assert.ok(log.n.every((n, i) => i === 0 || n > log.n[i - 1]));
+      assert.ok(Math.abs(log.x[0] - view.spec.initial_state[0]) < 0.05, 'back at the initial state');
+    });
+  });
 });

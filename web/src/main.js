@@ -34,7 +34,10 @@ const session = new Session({
   solver: onSolver,
   status: onStatus,
   serverError: (e) => status.toast('error', `Re-solve of revision ${e.revision} failed: ${e.message}`),
-  connection: status.setConnection,
+  connection: (state) => {
+    if (state === 'open') log.expectReplay();
+    status.setConnection(state);
+  },
   failure: onFailure,
   patched: onPatched,
 });
@@ -106,14 +109,9 @@ function onSolver(ev) {
   refreshPlots();
 }
 
-// A status far behind the newest step means the run started over (on_end: loop); status events
-// may lag the frames a little, hence the margin.
-const LOOP_MARGIN_STEPS = 100;
-
 function onStatus(run) {
   const changed = run.status !== app.run?.status;
   app.run = run;
-  if (log.syncStep(run.step + LOOP_MARGIN_STEPS)) redrawRun();
   status.showRun(run, log.dropped);
   if (changed) refreshPlots(); // rolling window while running, whole run otherwise
 }
@@ -240,7 +238,7 @@ async function main() {
       if (action === 'reset') log.markRestart();
       const view = await session.command(action);
       // Paused, the new run may send no step yet: drop the old one now.
-      if (view && action === 'reset' && log.restartPending && log.syncStep(view.step)) redrawRun();
+      if (view && action === 'reset' && log.afterResetAnswered(view.step)) redrawRun();
     },
     push: pushRandom,
     follow: scene.setFollow,

@@ -24,7 +24,8 @@ export class RunLog {
   }
 
   clear() {
-    this.restartPending = false; // set when we asked for a reset and its steps are not here yet
+    this.restartPending = false; // we asked for a reset and its steps are not here yet
+    this.replaying = false; // the stream just (re)opened and may repeat steps we hold
     this.n = [];
     this.t = [];
     this.z = STATE_NAMES.map(() => []);
@@ -51,28 +52,31 @@ export class RunLog {
     };
   }
 
+  /** Call when the stream (re)opens: the server may replay steps we already hold. */
+  expectReplay() {
+    this.replaying = true;
+  }
+
   /**
-   * Appends a frame's steps. A step whose n we already hold with the same t is a duplicate
-   * (a reconnect replayed it) and is skipped; an n at or below the newest one with a different
-   * t means the run restarted (on_end: loop), so the steps from n on are replaced. After a reset
-   * (markRestart) the first step at or below the newest n starts the log afresh, even when the
-   * new run repeats the old one exactly.
+   * Appends a frame's steps. On a live stream steps only move forward, so a step n at or below
+   * the newest one means the run started over (reset, or on_end: loop) and the log restarts from
+   * it. Right after a (re)connection the server may replay steps we hold: those (same n, same t)
+   * are skipped until the stream passes our newest step.
    */
   add(frame) {
     this.dropped += frame.dropped ?? 0;
     for (const step of frame.steps) {
       const lastN = this.n.length ? this.n[this.n.length - 1] : -1;
-      if (step.n <= lastN && this.restartPending) {
-        this.truncate(0);
-        this.restartPending = false;
-      } else if (step.n <= lastN) {
+      if (step.n <= lastN) {
         const i = lowerBound(this.n, step.n);
-        if (this.n[i] === step.n && this.t[i] === step.t) {
+        if (this.replaying && this.n[i] === step.n && this.t[i] === step.t) {
           this.duplicates++;
           continue;
         }
         this.truncate(i);
+        this.restartPending = false;
       }
+      this.replaying = false;
       this.push(step);
     }
     if (this.n.length > MAX_STEPS) this.dropFront(this.n.length - MAX_STEPS);
@@ -90,19 +94,21 @@ export class RunLog {
     for (let k = 0; k < 2; k++) this.u[k].push(step.u?.[k] ?? null);
   }
 
-  /** Call before sending a reset: see add(). */
+  /** Call before sending a reset; afterResetAnswered then knows whether its steps came yet. */
   markRestart() {
     this.restartPending = true;
   }
 
-  /** The server says it is at `step`: a log ahead of it (reset answered, or a loop) is stale. */
-  syncStep(step) {
+  /**
+   * The reset's answer says the server is at `step`. If no step of the new run arrived yet (a
+   * paused session may send none) and we hold later steps, they belong to the old run: clear.
+   */
+  afterResetAnswered(step) {
     const lastN = this.n.length ? this.n[this.n.length - 1] : -1;
-    if (step < lastN) {
-      this.clear();
-      return true;
-    }
-    return false;
+    const stale = this.restartPending && step < lastN;
+    this.restartPending = false;
+    if (stale) this.clear();
+    return stale;
   }
 
   columns() {
