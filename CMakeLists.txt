@@ -9,6 +9,7 @@ set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
+option(QUADLAB_BUILD_SERVER "Build the quadlab server and CLI" ON)
 option(QUADLAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(QUADLAB_BUILD_BENCH "Build the Google Benchmark suites" ON)
 option(QUADLAB_NATIVE "Tune for this CPU (-march=native)" ON)
@@ -26,7 +27,9 @@ target_include_directories(quadlab_core INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(quadlab_core INTERFACE Eigen3::Eigen)
 add_library(quadlab::core ALIAS quadlab_core)
 
-add_subdirectory(server)
+if(QUADLAB_BUILD_SERVER)
+  add_subdirectory(server)
+endif()
 
 if(QUADLAB_BUILD_TESTS)
   enable_testing()

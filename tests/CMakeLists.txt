@@ -13,6 +13,11 @@ add_executable(quadlab_core_tests
 target_link_libraries(quadlab_core_tests PRIVATE quadlab::core GTest::gtest_main)
 gtest_discover_tests(quadlab_core_tests DISCOVERY_TIMEOUT 60)
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/api/CMakeLists.txt)
+# Replaces the global operator new to count allocations, so it stands alone.
+add_executable(quadlab_alloc_tests test_ilqr_alloc.cpp)
+target_link_libraries(quadlab_alloc_tests PRIVATE quadlab::core GTest::gtest_main)
+gtest_discover_tests(quadlab_alloc_tests DISCOVERY_TIMEOUT 60)
+
+if(QUADLAB_BUILD_SERVER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/api/CMakeLists.txt)
   add_subdirectory(api)
 endif()

@@ -45,6 +45,47 @@ inline bool free_newton_step(const Mat2& H, const Vec2& g, const Vec2& x, const 
   return true;
 }
 
+// KKT conditions of the box QP: zero gradient on free coordinates, outward gradient at bounds.
+inline bool kkt_holds(const Mat2& H, const Vec2& g, const Vec2& lo, const Vec2& hi, const Vec2& x) {
+  const Vec2 grad = g + H * x;
+  const double tol = 1e-7 * (1.0 + g.cwiseAbs().maxCoeff() + H.cwiseAbs().maxCoeff() * x.cwiseAbs().maxCoeff());
+  for (int i = 0; i < 2; ++i) {
+    if (x[i] <= lo[i] ? grad[i] < -tol : x[i] >= hi[i] ? grad[i] > tol : std::abs(grad[i]) > tol) return false;
+  }
+  return true;
+}
+
+// The exact minimiser in two dimensions: the best feasible stationary point over the nine faces
+// of the box (each coordinate free, at lo or at hi).
+inline Vec2 face_enumeration(const Mat2& H, const Vec2& g, const Vec2& lo, const Vec2& hi) {
+  Vec2 best_x = clamp(Vec2::Zero(), lo, hi);
+  double best = qp_value(H, g, best_x);
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      Vec2 x(a == 1 ? lo[0] : hi[0], b == 1 ? lo[1] : hi[1]);
+      if (a == 0 && b == 0) {
+        Eigen::LLT<Mat2> llt(H);
+        if (llt.info() != Eigen::Success) continue;
+        x = -llt.solve(g);
+      } else if (a == 0) {
+        if (!(H(0, 0) > 0.0)) continue;
+        x[0] = -(g[0] + H(0, 1) * x[1]) / H(0, 0);
+      } else if (b == 0) {
+        if (!(H(1, 1) > 0.0)) continue;
+        x[1] = -(g[1] + H(1, 0) * x[0]) / H(1, 1);
+      }
+      if (!std::isfinite(x[0]) || !std::isfinite(x[1])) continue;
+      if ((x.array() < lo.array()).any() || (x.array() > hi.array()).any()) continue;
+      const double v = qp_value(H, g, x);
+      if (v < best) {
+        best = v;
+        best_x = x;
+      }
+    }
+  }
+  return best_x;
+}
+
 }  // namespace detail
 
 // x0 warm-starts the search (the previous iteration's k is a good guess).
@@ -92,6 +133,9 @@ inline BoxQpResult box_qp(const Mat2& H, const Vec2& g, const Vec2& lo, const Ve
     r.x = candidate;
     value = candidate_value;
   }
+  // Projected Newton can stall short of the optimum when H is ill-conditioned; in two dimensions
+  // the exact answer is cheap, so fall back to it whenever the KKT conditions fail.
+  if (!detail::kkt_holds(H, g, lo, hi, r.x)) r.x = detail::face_enumeration(H, g, lo, hi);
   // Report the free set at the solution, which the feedback gain K needs.
   const Vec2 grad = g + H * r.x;
   for (int i = 0; i < 2; ++i)

@@ -31,7 +31,7 @@ struct IlqrSettings {
   int max_iterations = 100;   // iteration cap
   double tolerance = 1e-6;    // stop when the relative cost decrease falls below this
   int max_line_search = 10;   // α = 1, ½, …, 2^−(max_line_search−1)
-  double mu_min = 1e-6;       // smallest non-zero regularisation
+  double mu_min = 1e-2;       // smallest non-zero regularisation (robust on the study's tasks)
   double mu_max = 1e10;       // past this the line search has failed for good
   double mu_factor = 1.6;     // Tassa's Δ₀: growth of the regularisation step
   double state_limit = 1e6;   // a rollout leaving |z| < state_limit has diverged
@@ -119,7 +119,13 @@ class IlqrSolver {
       sol_.z.swap(z_new_);
       sol_.u.swap(u_new_);
       sol_.cost = cost_new;
-      decreaseRegularization();
+      // A step the line search had to cut means the quadratic model over-reached: damp the next
+      // one (raise μ). A full step relaxes μ. This roughly halves the iterations of the boxed flip.
+      if (alpha < 1.0) {
+        increaseRegularization();
+      } else {
+        decreaseRegularization();
+      }
       if (!report({sol_.iterations, sol_.cost, alpha, mu_, elapsed_ms()}, callback))
         return finish(SolveStatus::cancelled, elapsed_ms());
       if (stoppingCriteria(relative_decrease)) return finish(SolveStatus::converged, elapsed_ms());

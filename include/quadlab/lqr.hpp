@@ -4,7 +4,9 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <complex>
 
 #include "quadlab/types.hpp"
@@ -66,6 +68,13 @@ inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, cons
     }
   }
   s.P = H;
+  if (!s.P.allFinite()) {  // an unstabilisable pair: the doubling blew up
+    s.converged = false;
+    s.spectral_radius = INFINITY;
+    s.residual = INFINITY;
+    return s;
+  }
+  s.iterations = std::min(s.iterations, settings.max_iterations);
   s.K = lqr_gain(A, B, R, s.P);
   s.residual = dare_residual(A, B, Q, R, s.P).cwiseAbs().maxCoeff();
   const Eigen::EigenSolver<Mat6> eig(A + B * s.K, false);
@@ -73,8 +82,9 @@ inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, cons
     s.eigenvalues[i] = eig.eigenvalues()[i];
     s.spectral_radius = std::max(s.spectral_radius, std::abs(s.eigenvalues[i]));
   }
-  if (!s.P.allFinite()) s.converged = false;
-  s.iterations = std::min(s.iterations, settings.max_iterations);
+  // Doubling can also settle on a non-stabilising root (an unstable mode nothing actuates); the
+  // LQR answer is the stabilising one.
+  if (s.spectral_radius >= 1.0) s.converged = false;
   return s;
 }
 

@@ -79,15 +79,17 @@ inline bool riccati_step(const LqStage& s, Value& V, double mu, bool boxed, Mat2
     }
   }
 
-  const Mat62 KtQuu = K.transpose() * Quu;
+  // Value update. With S = Quu + μI the gain solves S k = −Qu, S K = −Qux (on the free rows;
+  // zero rows where clamped), so Tassa's Qx + KᵀQuu k + KᵀQu + Quxᵀk reduces exactly to
+  // Qx + Quxᵀk − μKᵀk, and likewise Vxx = Qxx + QuxᵀK − μKᵀK: three fewer products per stage.
   V.Vx = Qx;
-  V.Vx.noalias() += KtQuu * k;
-  V.Vx.noalias() += K.transpose() * Qu;
   V.Vx.noalias() += Qux.transpose() * k;
   V.Vxx = Qxx;
-  V.Vxx.noalias() += KtQuu * K;
-  V.Vxx.noalias() += K.transpose() * Qux;
   V.Vxx.noalias() += Qux.transpose() * K;
+  if (mu != 0.0) {
+    V.Vx.noalias() -= mu * (K.transpose() * k);
+    V.Vxx.noalias() -= mu * (K.transpose() * K);
+  }
   V.Vxx = 0.5 * (V.Vxx + V.Vxx.transpose()).eval();  // keep it symmetric against round-off
   acc.dV_linear += k.dot(Qu);
   acc.dV_quadratic += 0.5 * k.dot(Quu * k);

@@ -1,0 +1,10 @@
+find_package(benchmark REQUIRED)
+
+# One file per hot path, one executable: ./build/bench/quadlab_bench
+add_executable(quadlab_bench
+  bench_ilqr.cpp
+  bench_lqr.cpp
+  bench_tvlqr.cpp
+  bench_closed_loop.cpp
+)
+target_link_libraries(quadlab_bench PRIVATE quadlab::core benchmark::benchmark_main)

@@ -1,0 +1,141 @@
+// iLQR: exact on a linear-quadratic problem, monotone, and the study's two tasks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "quadlab/ilqr.hpp"
+#include "quadlab/plan.hpp"
+#include "quadlab/run.hpp"
+#include "quadlab/scenarios.hpp"
+#include "quadlab/tvlqr.hpp"
+
+namespace {
+
+using namespace quadlab;
+constexpr double kPi = std::numbers::pi;
+
+// z₊ = A z + B u: the hover linearisation taken as the whole model.
+struct LinearModel {
+  Mat6 A;
+  Mat62 B;
+  Vec6 step(const Vec6& z, const Vec2& u) const { return A * z + B * u; }
+  Jacobians linearize(const Vec6&, const Vec2&) const { return {A, B}; }
+};
+
+TEST(Ilqr, LinearQuadraticProblemIsSolvedInOneStepAndEqualsTvlqr) {
+  const Spec spec = *scenario_spec("vertical");
+  const PlanarQuadrotor quad(spec.model);
+  const Jacobians J = quad.linearize(Vec6::Zero(), quad.hover());
+  const LinearModel lin{J.A, J.B};
+  const Problem p = make_problem(spec, Vec6::Zero());
+
+  IlqrSolver solver(lin);
+  const std::vector<Vec2> u0(p.horizon(), p.u_ref);
+  const Solution& sol = solver.solve(p, u0);
+  EXPECT_EQ(sol.status, SolveStatus::converged);
+  EXPECT_LE(sol.iterations, 2);
+
+  // TV-LQR around the (unflyable) schedule, flown on the same linear model, is the LQ optimum.
+  const TvlqrSolution tv = tvlqr(lin, p);
+  Vec6 z = p.z0;
+  double max_du = 0.0;
+  for (int n = 0; n < p.horizon(); ++n) {
+    const Vec2 u = p.u_ref + tv.K[n] * (z - p.z_des[n]) + tv.k[n];
+    max_du = std::max(max_du, (u - sol.u[n]).cwiseAbs().maxCoeff());
+    z = lin.step(z, u);
+  }
+  EXPECT_LT(max_du, 1e-6);
+}
+
+TEST(Ilqr, NoAcceptedIterationRaisesTheCost) {
+  for (const char* name : {"vertical", "flip"}) {
+    for (const InitialControls init : {InitialControls::hover, InitialControls::zeros}) {
+      Spec spec = *scenario_spec(name);
+      spec.controller.initial_controls = init;
+      const Plan plan = make_plan(spec, spec.initial_state);
+      ASSERT_GE(plan.solver.log.size(), 2u);
+      for (std::size_t i = 1; i < plan.solver.log.size(); ++i)
+        EXPECT_LE(plan.solver.log[i].cost, plan.solver.log[i - 1].cost) << name << " iteration " << i;
+    }
+  }
+}
+
+TEST(Ilqr, VerticalReachesThePoseAndReturnsToRest) {
+  const RunResult r = run(*scenario_spec("vertical"));
+  EXPECT_EQ(r.plan.solver.status, SolveStatus::converged);
+  const Vec6& z450 = r.trajectory.z[450];
+  EXPECT_NEAR(z450[kTheta], kPi / 2, 0.1);
+  EXPECT_LT(std::hypot(z450[kX] - 3.0, z450[kY] - 3.0), 0.35);
+  EXPECT_LT(r.trajectory.z.back().head<6>().cwiseAbs().maxCoeff(), 0.05);
+}
+
+TEST(Ilqr, FlipEndsUprightAtThreeZero) {
+  const RunResult r = run(*scenario_spec("flip"));
+  EXPECT_EQ(r.plan.solver.status, SolveStatus::converged);
+  const Vec6& zN = r.trajectory.z.back();
+  EXPECT_NEAR(zN[kTheta], 2 * kPi, 0.05);
+  EXPECT_LT(std::hypot(zN[kX] - 3.0, zN[kY]), 0.05);
+}
+
+// From zeros (the study's start) and from hover, the flip converges to the same plan.
+TEST(Ilqr, FlipFromZerosFindsTheSamePlanAsFromHover) {
+  Spec spec = *scenario_spec("flip");
+  const Plan hover = make_plan(spec, spec.initial_state);
+  spec.controller.initial_controls = InitialControls::zeros;
+  const Plan zeros = make_plan(spec, spec.initial_state);
+  EXPECT_LT(hover.solver.iterations, zeros.solver.iterations);
+  EXPECT_NEAR(hover.solver.cost, zeros.solver.cost, 1e-3 * hover.solver.cost);
+}
+
+TEST(Ilqr, FlipWithThrustLimitsStaysInTheBoxAndStillFlips) {
+  Spec spec = *scenario_spec("flip");
+  spec.controller.u_min = Vec2::Zero();
+  spec.controller.u_max = Vec2::Constant(10.0);
+  const RunResult r = run(spec);
+  EXPECT_EQ(r.plan.solver.status, SolveStatus::converged);
+  for (const Vec2& u : r.plan.u) EXPECT_TRUE((u.array() >= 0.0).all() && (u.array() <= 10.0).all());
+  EXPECT_GE(r.metrics.u_min_seen, 0.0);
+  EXPECT_LE(r.metrics.u_max_seen, 10.0);
+  EXPECT_GT(r.metrics.saturated_steps, 0);  // the limits are active, not decorative
+  const Vec6& zN = r.trajectory.z.back();
+  EXPECT_NEAR(zN[kTheta], 2 * kPi, 0.05);
+  EXPECT_LT(std::hypot(zN[kX] - 3.0, zN[kY]), 0.05);
+  // The unconstrained plan asks for negative thrust, which is why the limits matter.
+  EXPECT_LT(run(*scenario_spec("flip")).metrics.u_min_seen, 0.0);
+}
+
+TEST(Ilqr, CallbackSeesEveryIterationAndCanCancel) {
+  Spec spec = *scenario_spec("flip");
+  int calls = 0;
+  const Plan full = make_plan(spec, spec.initial_state, 0, [&](const IterationInfo&) { return ++calls > 0; });
+  EXPECT_EQ(calls, static_cast<int>(full.solver.log.size()));
+  const Plan cut = make_plan(spec, spec.initial_state, 0, [](const IterationInfo& i) { return i.iteration < 3; });
+  EXPECT_EQ(cut.solver.status, SolveStatus::cancelled);
+  EXPECT_EQ(cut.solver.iterations, 3);
+}
+
+TEST(Ilqr, IterationCapIsReported) {
+  Spec spec = *scenario_spec("flip");
+  spec.controller.max_iterations = 3;
+  EXPECT_EQ(make_plan(spec, spec.initial_state).solver.status, SolveStatus::max_iterations);
+}
+
+TEST(Ilqr, FreeFallOverAVeryLongHorizonIsReportedAsDiverged) {
+  Spec spec = *scenario_spec("flip");
+  spec.horizon = 100000;  // 1000 s of zero thrust falls ~4.9e6 m
+  spec.controller.schedule.back().to = spec.horizon;
+  spec.controller.initial_controls = InitialControls::zeros;
+  EXPECT_EQ(make_plan(spec, spec.initial_state).solver.status, SolveStatus::diverged);
+}
+
+TEST(Ilqr, WarmStartFromTheSolutionConvergesAtOnce) {
+  const Spec spec = *scenario_spec("flip");
+  const Plan cold = make_plan(spec, spec.initial_state);
+  const Plan warm = make_plan(spec, spec.initial_state, 0, {}, cold.u);
+  EXPECT_EQ(warm.solver.status, SolveStatus::converged);
+  EXPECT_LE(warm.solver.iterations, 2);
+  EXPECT_NEAR(warm.solver.cost, cold.solver.cost, 1e-6 * cold.solver.cost);
+}
+
+}  // namespace

@@ -1,0 +1,68 @@
+// The DARE: a hand-solved decoupled case, the residual at hover, and agreement with the plain
+// Riccati recursion.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "quadlab/lqr.hpp"
+#include "quadlab/plan.hpp"
+#include "quadlab/scenarios.hpp"
+
+namespace {
+
+using namespace quadlab;
+
+// Two scalar channels x₊ = x + u with q = r = 1 give p = (1 + √5)/2 (the golden ratio) and
+// k = −p/(1 + p); four uncontrolled channels x₊ = x/2 give p = q/(1 − a²) = 4/3.
+TEST(Lqr, HandSolvedDecoupledChannels) {
+  Mat6 A = Mat6::Identity() * 0.5;
+  A(0, 0) = A(1, 1) = 1.0;
+  Mat62 B = Mat62::Zero();
+  B(0, 0) = B(1, 1) = 1.0;
+  const LqrSolution s = solve_dare(A, B, Mat6::Identity(), Mat2::Identity());
+  ASSERT_TRUE(s.converged);
+  const double phi = (1 + std::sqrt(5.0)) / 2;
+  EXPECT_NEAR(s.P(0, 0), phi, 1e-12);
+  EXPECT_NEAR(s.P(1, 1), phi, 1e-12);
+  for (int i = 2; i < 6; ++i) EXPECT_NEAR(s.P(i, i), 4.0 / 3.0, 1e-12);
+  EXPECT_NEAR(s.K(0, 0), -phi / (1 + phi), 1e-12);
+  EXPECT_NEAR(s.spectral_radius, 0.5, 1e-9);  // max(1 − φ/(1+φ) = 0.382, 1/2)
+}
+
+TEST(Lqr, HoverDareResidualVanishesAndTheLoopIsStable) {
+  const Spec spec = *scenario_spec("hover");
+  const PlanarQuadrotor m(spec.model);
+  const Jacobians J = m.linearize(Vec6::Zero(), m.hover());
+  const Mat6 Q = spec.controller.Q.asDiagonal();
+  const Mat2 R = spec.controller.R.asDiagonal();
+  const LqrSolution s = solve_dare(J.A, J.B, Q, R);
+  ASSERT_TRUE(s.converged);
+  EXPECT_LT(dare_residual(J.A, J.B, Q, R, s.P).cwiseAbs().maxCoeff(), 1e-8 * s.P.cwiseAbs().maxCoeff());
+  EXPECT_LT(s.spectral_radius, 1.0);
+  EXPECT_LT((s.P - s.P.transpose()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat6>(s.P).eigenvalues().minCoeff(), 0.0);
+}
+
+// Doubling and the textbook recursion P ← Q + AᵀPA − AᵀPB(R + BᵀPB)⁻¹BᵀPA reach the same P.
+TEST(Lqr, AgreesWithThePlainRiccatiRecursion) {
+  const PlanarQuadrotor m;
+  const Jacobians J = m.linearize(Vec6::Zero(), m.hover());
+  const Mat6 Q = Mat6::Identity();
+  const Mat2 R = Mat2::Identity();
+  Mat6 P = Q;
+  for (int i = 0; i < 200000; ++i) {
+    const Mat26 K = lqr_gain(J.A, J.B, R, P);
+    P = Q + J.A.transpose() * P * (J.A + J.B * K);
+  }
+  const LqrSolution s = solve_dare(J.A, J.B, Q, R);
+  EXPECT_LT((s.P - P).cwiseAbs().maxCoeff(), 1e-6 * P.cwiseAbs().maxCoeff());
+}
+
+TEST(Lqr, UncontrollableUnstableModeDoesNotConverge) {
+  const Mat6 A = Mat6::Identity() * 1.5;  // nothing actuates channels 2..5
+  Mat62 B = Mat62::Zero();
+  B(0, 0) = B(1, 1) = 1.0;
+  EXPECT_FALSE(solve_dare(A, B, Mat6::Identity(), Mat2::Identity()).converged);
+}
+
+}  // namespace
