@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# The benchmarks (Google Benchmark), with medians over repetitions.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DQUADLAB_BUILD_BENCH=ON >/dev/null
+cmake --build build -j"$(nproc)" --target quadlab_bench
+build/bench/quadlab_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true "$@"
