@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "quadlab/lqr.hpp"
+#include "quadlab/model.hpp"
 #include "quadlab/plan.hpp"
 #include "quadlab/run.hpp"
 
@@ -17,5 +18,7 @@ std::string result_to_csv(const RunResult& result);
 nlohmann::json solver_to_json(const SolverReport& report);
 // {"K", "P", "eigenvalues": [[re, im]...], "spectral_radius", "status", "iterations"}
 nlohmann::json lqr_to_json(const LqrSolution& lqr);
+// {"A": 6×6, "B": 6×2}
+nlohmann::json jacobians_to_json(const Jacobians& J);
 
 }  // namespace quadlab::server

@@ -1,6 +1,8 @@
 #pragma once
 // JSON ↔ quadlab::Spec, with merging and validation. The CLI and every HTTP route use these and
 // nothing else to read a spec, so both give the same errors for the same input.
+#include <string>
+
 #include <nlohmann/json.hpp>
 
 #include "api_error.hpp"
@@ -11,9 +13,13 @@ namespace quadlab::server {
 // The full spec as JSON (docs/API.md, "The spec"); ±∞ thrust limits are written as null.
 nlohmann::json spec_to_json(const Spec& spec);
 
+// {"scenarios": [{"name", "description", "spec"}, ...]}: GET /api/scenarios and `quadlab scenarios`.
+nlohmann::json scenarios_to_json();
+
 // Reads a partial spec and merges it over `base` (objects key by key; arrays and scalars replace),
 // then validates the result. Throws ApiError (422 invalid_field, naming e.g. "controller.R[1]") for
-// an unknown field, a wrong type, a NaN/Inf, or a value out of range.
+// an unknown field, a wrong type, a NaN/Inf, or a value out of range. A "scenario" other than
+// base.scenario starts over from that scenario's defaults, so {"scenario": "flip"} means the flip.
 Spec merge_spec(const Spec& base, const nlohmann::json& partial);
 
 // As merge_spec, over the defaults of partial["scenario"] (default "hover"); an unknown scenario is
@@ -22,5 +28,18 @@ Spec spec_from_json(const nlohmann::json& partial);
 
 // Throws ApiError naming the first invalid field of a complete spec.
 void validate(const Spec& spec);
+
+// The model alone (POST /api/linearize, /api/lqr): merged over the defaults, fields named under
+// `path` ("model.mass").
+nlohmann::json model_to_json(const ModelParams& model);
+ModelParams model_from_json(const nlohmann::json& partial, const std::string& path = "model");
+void validate_model(const ModelParams& model, const std::string& path = "model");
+
+inline constexpr int kMaxHorizon = 100000;
+// iLQR work cap, in steps × iterations: horizon × max_iterations above this is a 422 on
+// controller.max_iterations, so no request can hold a worker for long. One iteration costs about
+// 0.4 ms per 1000 steps here (up to ~1 ms when the line search backtracks), so the cap is a
+// worst case of roughly 5–12 s; the study's tasks (1000 × 100) use 1% of it.
+inline constexpr long long kIlqrWorkBudget = 12'000'000;
 
 }  // namespace quadlab::server
