@@ -18,6 +18,15 @@ nlohmann::json read_json_body(const httplib::Request& req);
 
 void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);
 void send_error(httplib::Response& res, const ApiError& error);
+// {"error": {"code", "message", "field"}} with field null when empty.
+nlohmann::json error_to_json(const ApiError& error);
+
+// Register POST/PUT/PATCH/DELETE routes through this: it reads the body through httplib's
+// ContentReader and keeps at most kMaxBodyBytes, answering 413 beyond (cpp-httplib 0.11.4 applies
+// set_payload_max_length to Content-Length bodies only and would buffer a chunked upload whole).
+// `handler` then sees req.body as usual.
+//   server.Post("/api/runs", bounded([](const httplib::Request& req, httplib::Response& res) {...}));
+httplib::Server::HandlerWithContentReader bounded(httplib::Server::Handler handler);
 
 // Runs handler, turning ApiError (and any other exception, as a 500) into the error shape.
 template <class Handler>

@@ -1,0 +1,125 @@
+#include "app.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <thread>
+
+#include "http_util.hpp"
+#include "rest_routes.hpp"
+#include "route_table.hpp"
+#include "session_routes.hpp"
+#include "solve_gate.hpp"
+#include "static_files.hpp"
+
+namespace quadlab::server {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using httplib::Server;
+
+// httplib runs the pre-routing handler and the logger of one request on the same worker thread.
+thread_local Clock::time_point request_started;
+
+bool is_chunked(const httplib::Request& req);
+
+bool has_body(const httplib::Request& req) {
+  return is_chunked(req) || (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0");
+}
+
+bool is_chunked(const httplib::Request& req) {
+  return req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos;
+}
+
+// Answers before httplib reads the body. The body then still sits unread on the connection, so
+// the connection is closed after this answer rather than read as the next request.
+Server::HandlerResponse refuse(const httplib::Request& req, httplib::Response& res, const ApiError& error) {
+  if (has_body(req)) res.set_header("Connection", "close");
+  send_error(res, error);
+  return Server::HandlerResponse::Handled;
+}
+
+// 404 and 405 (with Allow) from the route table; 411 for a chunked body on a route that would
+// buffer it whole (one not registered through bounded()).
+Server::HandlerResponse route_api(const httplib::Request& req, httplib::Response& res) {
+  const std::string allow = allowed_methods(req.path);
+  if (allow.empty()) return refuse(req, res, ApiError(404, "not_found", "no route " + req.path));
+  const Route* route = find_route(req.method == "HEAD" ? "GET" : req.method, req.path);
+  if (route == nullptr) {
+    res.set_header("Allow", allow);
+    return refuse(req, res, ApiError(405, "method_not_allowed", req.method + " is not allowed here; use " + allow));
+  }
+  if (is_chunked(req) && !route->bounded_body)
+    return refuse(req, res, ApiError(411, "length_required", "send this body with a Content-Length"));
+  return Server::HandlerResponse::Unhandled;
+}
+
+// Outside /api only files are served, and only to GET and HEAD.
+Server::HandlerResponse route_static(const httplib::Request& req, httplib::Response& res, const std::string& root) {
+  if (req.method == "GET" || req.method == "HEAD") return Server::HandlerResponse::Unhandled;
+  if (!resolve_static(root, req.path)) return refuse(req, res, ApiError(404, "not_found", "no file " + req.path));
+  res.set_header("Allow", "GET, HEAD");
+  return refuse(req, res, ApiError(405, "method_not_allowed", req.method + " is not allowed here; use GET, HEAD"));
+}
+
+// The error shape for what httplib answers itself (unmatched route, unreadable request, a
+// Content-Length over the limit). Responses a handler already wrote are left as they are.
+ApiError error_for_status(int status, const httplib::Request& req) {
+  switch (status) {
+    case 400: return ApiError(400, "bad_request", "the request could not be read");
+    case 404: return ApiError(404, "not_found", "no route " + req.path);
+    case 413: return ApiError(413, "payload_too_large", "the request body is over " + std::to_string(kMaxBodyBytes) + " bytes");
+    case 414: return ApiError(414, "uri_too_long", "the request URI is too long");
+    default: return ApiError(status, status >= 500 ? "internal" : "http_error", "HTTP " + std::to_string(status));
+  }
+}
+
+void log_request(const httplib::Request& req, const httplib::Response& res) {
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - request_started).count();
+  std::fprintf(stderr, "%s %s %d %.1f ms\n", req.method.c_str(), req.path.c_str(), res.status, ms);
+}
+
+}  // namespace
+
+App::App(AppConfig config)
+    : config_(std::move(config)),
+      sessions_(config_.sessions),
+      solves_(std::make_unique<SolveGate>(
+          config_.max_solves > 0 ? config_.max_solves : int(std::max(2u, std::thread::hardware_concurrency())))) {
+  install_handlers();
+  register_rest_routes(http_, sessions_, *solves_);
+  register_session_routes(http_, sessions_);
+  register_static_routes(http_, config_.web_root);  // last: its pattern takes every non-/api GET
+}
+
+App::~App() = default;
+
+void App::install_handlers() {
+  // Every open event stream holds a worker for as long as it is open; leave room for REST calls.
+  const int threads = std::max<int>(config_.threads, static_cast<int>(config_.sessions.max_sessions) + 16);
+  http_.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  http_.set_payload_max_length(kMaxBodyBytes);
+  http_.set_pre_routing_handler([root = config_.web_root](const httplib::Request& req, httplib::Response& res) {
+    request_started = Clock::now();
+    const bool api = req.path == "/api" || req.path.rfind("/api/", 0) == 0;
+    return api ? route_api(req, res) : route_static(req, res, root);
+  });
+  http_.set_error_handler(Server::HandlerWithResponse([](const httplib::Request& req, httplib::Response& res) {
+    if (!res.body.empty()) return Server::HandlerResponse::Unhandled;
+    send_error(res, error_for_status(res.status, req));
+    return Server::HandlerResponse::Handled;
+  }));
+  http_.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr ep) {
+    try {
+      std::rethrow_exception(ep);
+    } catch (const std::exception& e) {
+      send_error(res, ApiError(500, "internal", e.what()));
+    } catch (...) {
+      send_error(res, ApiError(500, "internal", "unknown error"));
+    }
+  });
+  if (config_.log_requests) http_.set_logger(log_request);
+}
+
+}  // namespace quadlab::server

@@ -1,0 +1,12 @@
+#pragma once
+// The stateless REST routes: health, scenarios, whole runs, linearization, LQR, the OpenAPI document.
+#include "session_manager.hpp"  // Eigen before httplib.h (see app.hpp)
+#include "solve_gate.hpp"
+
+#include <httplib.h>
+
+namespace quadlab::server {
+
+void register_rest_routes(httplib::Server& server, SessionManager& sessions, SolveGate& solves);
+
+}  // namespace quadlab::server
