@@ -1,0 +1,72 @@
+#include "cli.hpp"
+
+#include <fstream>
+#include <iostream>
+#include <iterator>
+
+#include "api_error.hpp"
+#include "quadlab/run.hpp"
+#include "quadlab/scenarios.hpp"
+#include "result_codec.hpp"
+#include "spec_codec.hpp"
+
+namespace quadlab::server {
+
+using nlohmann::json;
+
+namespace {
+
+json read_spec_file(const std::string& path) {
+  if (path.empty()) return json::object();
+  std::ifstream file;
+  if (path != "-") {
+    file.open(path);
+    if (!file) throw ApiError(400, "bad_input", "cannot read " + path, "--spec");
+  }
+  std::istream& in = path == "-" ? std::cin : file;
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  try {
+    return json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw ApiError(400, "bad_json", e.what(), "--spec");
+  }
+}
+
+// Scenario defaults, then the spec file, then the flags: each merge is validated.
+Spec resolve(const RunOptions& o) {
+  const auto base = scenario_spec(o.scenario);
+  if (!base) return spec_from_json({{"scenario", o.scenario}});  // throws, naming "scenario"
+  Spec spec = merge_spec(*base, read_spec_file(o.spec_path));
+  json flags = json::object();
+  if (o.disturbance) flags["disturbance"]["enabled"] = true;
+  if (o.seed) flags["disturbance"]["seed"] = *o.seed;
+  return merge_spec(spec, flags);
+}
+
+}  // namespace
+
+int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
+  try {
+    if (o.format != "json" && o.format != "csv") throw invalid_field("--format", "must be json or csv");
+    const Spec spec = resolve(o);
+    const RunResult result = run(spec);
+    if (o.format == "csv")
+      out << result_to_csv(result);
+    else
+      out << result_to_json(spec, result).dump() << '\n';
+    return out.good() ? 0 : 1;
+  } catch (const ApiError& e) {
+    err << "error: " << (e.field.empty() ? "" : e.field + ": ") << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+int scenarios_command(std::ostream& out) {
+  out << scenarios_to_json().dump(2) << '\n';
+  return 0;
+}
+
+}  // namespace quadlab::server

@@ -1,0 +1,39 @@
+#pragma once
+// The commands of the `quadlab` executable, apart from option parsing (main.cpp). Each returns
+// the process exit code: 0 done, 2 bad input (one line "error: <field>: <message>" on err),
+// 1 anything else.
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <string>
+
+namespace quadlab::server {
+
+inline constexpr int kExitBadInput = 2;
+
+struct RunOptions {
+  std::string scenario;
+  std::string spec_path;  // a JSON file merged over the scenario; "-" reads stdin; empty: none
+  std::string format = "json";  // json | csv
+  bool disturbance = false;     // turn the pushes on
+  std::optional<std::uint64_t> seed;
+};
+
+// quadlab run: the same result as POST /api/runs.
+int run_command(const RunOptions& options, std::ostream& out, std::ostream& err);
+
+// quadlab scenarios: the same JSON as GET /api/scenarios.
+int scenarios_command(std::ostream& out);
+
+struct ServeOptions {
+  std::string host = "127.0.0.1";
+  int port = 8080;  // 0: any free port
+  std::string web_root = "web/dist";
+  int max_sessions = 32;
+  int threads = 64;
+};
+
+// quadlab serve: until SIGINT or SIGTERM.
+int serve_command(const ServeOptions& options);
+
+}  // namespace quadlab::server

@@ -1,0 +1,47 @@
+// quadlab: run a scenario, print the scenarios, or serve the HTTP API and the web app.
+// Parsing only; the commands live in cli.cpp and serve.cpp.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "cli.hpp"
+#include "version.hpp"
+
+int main(int argc, char** argv) {
+  using namespace quadlab::server;
+  CLI::App app{"quadlab: a planar-quadrotor control lab"};
+  app.set_version_flag("--version", version());
+  app.require_subcommand(1);
+
+  RunOptions run;
+  std::uint64_t seed = 0;
+  CLI::App* run_cmd = app.add_subcommand("run", "Plan and fly a scenario; print the result");
+  run_cmd->add_option("scenario", run.scenario, "hover, circle, circle_pi4, vertical or flip")->required();
+  run_cmd->add_option("--spec", run.spec_path, "A JSON spec merged over the scenario's defaults ('-': stdin)");
+  run_cmd->add_option("--format", run.format, "json or csv")->capture_default_str();
+  run_cmd->add_flag("--disturbance", run.disturbance, "Turn the random pushes on");
+  CLI::Option* seed_opt = run_cmd->add_option("--seed", seed, "Seed of the pushes (disturbance.seed)");
+
+  app.add_subcommand("scenarios", "Print every scenario's default spec (as GET /api/scenarios)");
+
+  ServeOptions serve;
+  CLI::App* serve_cmd = app.add_subcommand("serve", "Serve the HTTP API and the web app");
+  serve_cmd->add_option("--host", serve.host, "Address to bind (loopback unless told)")->capture_default_str();
+  serve_cmd->add_option("--port", serve.port, "Port (0: any free port)")->capture_default_str()->check(CLI::Range(0, 65535));
+  serve_cmd->add_option("--web-root", serve.web_root, "The built web app")->capture_default_str();
+  serve_cmd->add_option("--max-sessions", serve.max_sessions, "Live-session limit")->capture_default_str()->check(CLI::Range(1, 1024));
+  serve_cmd->add_option("--threads", serve.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 1024));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  if (*run_cmd) {
+    if (*seed_opt) run.seed = seed;
+    return run_command(run, std::cout, std::cerr);
+  }
+  if (*serve_cmd) return serve_command(serve);
+  return scenarios_command(std::cout);
+}
