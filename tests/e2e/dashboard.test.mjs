@@ -111,6 +111,40 @@ describe('quadlab dashboard', () => {
     });
   });
 
+  test('dragging a slider: at most one PATCH in flight, and the newest value wins', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      let inFlight = 0;
+      let maxInFlight = 0;
+      let patches = 0;
+      const isPatch = (req) => req.method() === 'PATCH';
+      page.on('request', (req) => {
+        if (!isPatch(req)) return;
+        patches++;
+        maxInFlight = Math.max(maxInFlight, ++inFlight);
+      });
+      const done = (req) => isPatch(req) && inFlight--;
+      page.on('requestfinished', done);
+      page.on('requestfailed', done);
+
+      const slider = controller(page, 'Q θ').locator('.lil-slider');
+      await slider.scrollIntoViewIfNeeded();
+      const box = await slider.boundingBox();
+      const y = box.y + box.height / 2;
+      await page.mouse.move(box.x + 0.2 * box.width, y);
+      await page.mouse.down();
+      for (let i = 1; i <= 30; i++) await page.mouse.move(box.x + (0.2 + 0.02 * i) * box.width, y);
+      await page.mouse.up();
+      const wanted = await debug(page, () => Number((10 ** window.__quadlab.params.q4).toPrecision(3)));
+      await page.waitForFunction(() => window.__quadlab.app.overrides.controller?.Q, null, { timeout: 5000 });
+      await sleep(1000);
+      const view = await sessionView(server.url, page);
+      console.log(`slider drag: ${patches} PATCHes for 31 slider positions`);
+      assert.equal(maxInFlight, 1, 'PATCHes overlap');
+      assert.ok(patches >= 1 && patches < 30, `${patches} PATCHes for 31 slider positions`);
+      assert.equal(view.spec.controller.Q[4], wanted, 'the server holds the last value');
+    });
+  });
+
   test('flip: a converged iLQR plan whose θ reaches 2π', async () => {
     await withPage('#scenario=hover', async (page) => {
       await selectOption(page, 'scenario', 'flip');
