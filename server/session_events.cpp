@@ -1,0 +1,117 @@
+// The reading side of a live session: snapshots for GET, and what each stream is due. Streams
+// wait on events_cv_ and copy out under the lock; they format and send without it.
+#include "session.hpp"
+#include "session_json.hpp"
+#include "spec_codec.hpp"
+
+namespace quadlab::server {
+
+void Session::stream_opened() {
+  ++streams_;
+  touch();
+}
+
+void Session::stream_closed() {
+  --streams_;
+  touch();  // the idle timeout counts from when the last watcher left
+}
+
+void Session::touch() { last_activity_ = SessionClock::now().time_since_epoch().count(); }
+
+SessionClock::time_point Session::last_activity() const { return SessionClock::time_point(SessionClock::duration(last_activity_.load())); }
+
+void Session::note(const char* event, const nlohmann::json& data) {
+  notes_.push(Note{0, event, data.dump()});
+  events_cv_.notify_all();
+}
+
+std::uint64_t Session::announced_revision() const {
+  // A plan that answers the newest spec change answers every revision since (speed-only edits);
+  // a stale one (a re-solve is pending) keeps the revision it was solved at.
+  return plan_->spec_revision == spec_revision_ ? revision_ : plan_->revision;
+}
+
+StatusSnapshot Session::status_locked() const {
+  StatusSnapshot s;
+  s.status = paused_ ? "paused" : (n_ >= plan_->spec->horizon ? "finished" : "running");
+  s.t = n_ * plan_->spec->model.dt;
+  s.step = n_;
+  s.speed = speed_;
+  s.realtime_factor = paused_ ? 0.0 : realtime_factor_;
+  s.revision = revision_;
+  return s;
+}
+
+nlohmann::json Session::view() const {
+  std::shared_ptr<const Spec> spec;
+  StatusSnapshot status;
+  std::optional<SolverReport> last;
+  SolveCounters solves;
+  std::uint64_t plan_revision = 0;
+  {
+    std::lock_guard lock(mutex_);
+    spec = spec_;
+    status = status_locked();
+    last = last_solve_;
+    solves = solves_;
+    plan_revision = announced_revision();
+  }
+  nlohmann::json view = {
+      {"id", id_},
+      {"spec", spec_to_json(*spec)},
+      {"status", status.status},
+      {"speed", status.speed},
+      {"t", status.t},
+      {"step", status.step},
+      {"revision", status.revision},
+      {"plan_revision", plan_revision},
+      {"realtime_factor", status.realtime_factor},
+      {"streams", streams()},
+      {"solves", {{"started", solves.started}, {"completed", solves.completed},
+                  {"superseded", solves.superseded}, {"failed", solves.failed}}},
+      {"last_solve", nullptr},
+  };
+  if (last)
+    view["last_solve"] = {{"status", to_string(last->status)}, {"iterations", last->iterations},
+                          {"solve_ms", last->solve_ms}, {"cost", last->cost}};
+  return view;
+}
+
+StreamCursor Session::open_cursor(std::optional<std::uint64_t> last_id) const {
+  std::lock_guard lock(mutex_);
+  StreamCursor c;
+  c.next_step = frames_.next_seq();
+  // Resume right after the last step the client saw; an id from the future (another session, a
+  // restarted server) just means "live from now".
+  if (last_id && *last_id < frames_.next_seq()) c.next_step = *last_id + 1;
+  c.next_note = notes_.next_seq();
+  c.plan_version = 0;  // the current plan is sent on connect
+  return c;
+}
+
+void Session::wait_events(StreamCursor& c, SessionClock::time_point deadline, bool want_status, StreamBatch& b) const {
+  std::unique_lock lock(mutex_);
+  const auto fresh = [&] {
+    return stopping_ || frames_.next_seq() > c.next_step || notes_.next_seq() > c.next_note ||
+           plan_version_ != c.plan_version || status_version_ != c.status_version;
+  };
+  if (!want_status) events_cv_.wait_until(lock, deadline, fresh);
+  if (stopping_) {
+    b.closed = true;
+    return;
+  }
+  b.dropped = frames_.read_from(c.next_step, b.steps);
+  c.next_step = frames_.next_seq();
+  notes_.read_from(c.next_note, b.notes);  // a lagging stream just misses old solver iterations
+  c.next_note = notes_.next_seq();
+  if (plan_version_ != c.plan_version) {
+    b.plan = "{\"revision\":" + std::to_string(announced_revision()) + "," + plan_->event_tail;
+    c.plan_version = plan_version_;
+  }
+  if (want_status || status_version_ != c.status_version) {
+    b.status = status_locked();
+    c.status_version = status_version_;
+  }
+}
+
+}  // namespace quadlab::server

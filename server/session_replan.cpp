@@ -1,0 +1,159 @@
+// Background re-planning of a live session: a PATCH publishes a new spec and asks for a solve; the
+// re-planner solves from the state and step the vehicle is at, warm-started from the remaining
+// controls of the plan flying there, and hands the result to the sim thread. The newest request
+// wins: an older solve notices at its next iteration and stops.
+#include <cmath>
+
+#include "api_error.hpp"
+#include "quadlab/problem.hpp"
+#include "session.hpp"
+#include "session_json.hpp"
+#include "spec_codec.hpp"
+
+namespace quadlab::server {
+
+namespace {
+
+bool finite_policy(const Plan& plan) {
+  for (const Mat26& K : plan.policy.K)
+    if (!K.allFinite()) return false;
+  for (const Vec2& u : plan.policy.u_ref)
+    if (!u.allFinite()) return false;
+  return true;
+}
+
+}  // namespace
+
+std::shared_ptr<FlightPlan> plan_flight(std::shared_ptr<const Spec> spec, std::uint64_t revision,
+                                        std::uint64_t spec_revision, const Vec6& z, int n,
+                                        const IterationCallback& callback, std::span<const Vec2> warm_u) {
+  auto fp = std::make_shared<FlightPlan>();
+  fp->spec = spec;
+  fp->revision = revision;
+  fp->spec_revision = spec_revision;
+  const int N = spec->horizon;
+  // ERRATA: θ = 0 (mod 2π) is the only rest orientation, so holding z_des,N with the LQR about
+  // hover is valid for every scenario's final target (the flip ends at θ = 2π).
+  fp->hold = hover_lqr(spec->model, weight_at(*spec, N), spec->controller.R);
+  fp->hold_target = reference_at(*spec, N);
+  if (n < N) {
+    fp->plan = make_plan(*spec, z, n, callback, warm_u);
+  } else {
+    // Past the horizon only the hold law flies; a re-solve there just re-tunes it.
+    fp->plan.start_step = n;
+    fp->plan.z = {z};
+    fp->plan.lqr = fp->hold;
+    fp->plan.solver.status = fp->hold.converged ? SolveStatus::converged : SolveStatus::max_iterations;
+    fp->plan.solver.iterations = fp->hold.iterations;
+  }
+  fp->event_tail = plan_event_tail(*fp);
+  return fp;
+}
+
+void Session::edit(const nlohmann::json* spec_patch, std::optional<double> speed) {
+  std::lock_guard serial(edit_mutex_);
+  std::shared_ptr<const Spec> merged;
+  if (spec_patch != nullptr) {
+    std::shared_ptr<const Spec> base;
+    {
+      std::lock_guard lock(mutex_);
+      base = spec_;
+    }
+    // Outside the lock (it validates the whole spec); edit_mutex_ keeps base the newest spec.
+    merged = std::make_shared<const Spec>(merge_spec(*base, *spec_patch));
+  }
+  std::lock_guard lock(mutex_);
+  if (stopping_) throw ApiError(404, "not_found", "the session is closed");
+  ++revision_;
+  if (speed && *speed != speed_) {
+    speed_ = *speed;
+    anchor_clock(SessionClock::now());
+  }
+  if (merged) {
+    spec_ = std::move(merged);
+    spec_revision_ = revision_;
+    request_solve(false);
+  } else if (plan_->spec_revision == spec_revision_) {
+    ++plan_version_;  // the flying plan already answers this revision: announce it under it
+  }
+  ++status_version_;
+  events_cv_.notify_all();
+}
+
+void Session::request_solve(bool from_start) {
+  solve_pending_ = true;
+  solve_from_start_ = from_start;
+  ++request_id_;  // the solve in progress (if any) is now superseded
+  solve_cv_.notify_one();
+}
+
+void Session::replan_loop() {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    solve_cv_.wait(lock, [&] { return stopping_ || solve_pending_; });
+    if (stopping_) return;
+    solve_pending_ = false;
+    const bool from_start = solve_from_start_;
+    const std::uint64_t request = request_id_.load();
+    const std::shared_ptr<const Spec> spec = spec_;
+    const std::uint64_t revision = revision_;
+    const std::uint64_t spec_revision = spec_revision_;
+    const std::uint64_t epoch = epoch_;
+    const Vec6 z = from_start ? spec->initial_state : z_;
+    const int n = from_start ? 0 : n_;
+    // Warm start: what the flying plan would still do from step n on.
+    const Plan& source = (from_start ? initial_plan_ : plan_)->plan;
+    const int offset = n - source.start_step;
+    std::vector<Vec2> warm;
+    if (offset >= 0 && offset < static_cast<int>(source.u.size()) &&
+        static_cast<int>(source.u.size()) - offset == spec->horizon - n)
+      warm.assign(source.u.begin() + offset, source.u.end());
+    ++solves_.started;
+    lock.unlock();
+
+    const IterationCallback callback = [this, request, revision](const IterationInfo& info) {
+      if (stop_requested_.load() || request_id_.load() != request) return false;
+      const nlohmann::json data = {{"revision", revision},   {"iteration", info.iteration},
+                                   {"cost", info.cost},       {"alpha", info.alpha},
+                                   {"regularization", info.regularization}, {"ms", info.ms}};
+      std::lock_guard guard(mutex_);
+      note("solver", data);
+      return true;
+    };
+    std::shared_ptr<FlightPlan> result;
+    std::string failure;
+    try {
+      result = plan_flight(spec, revision, spec_revision, z, n, callback, warm);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+
+    lock.lock();
+    if (stopping_) return;
+    if (request != request_id_.load() || (!from_start && epoch != epoch_)) {
+      ++solves_.superseded;  // a newer request is pending, or a reset made the start state void
+      continue;
+    }
+    if (!result) {
+      ++solves_.failed;
+      note("error", {{"message", "re-solve failed: " + failure + "; the previous plan keeps flying"},
+                     {"revision", revision}});
+      continue;
+    }
+    const SolverReport& report = result->plan.solver;
+    last_solve_ = report;
+    ++solves_.completed;
+    if (report.status == SolveStatus::diverged || !finite_policy(result->plan)) {
+      ++solves_.failed;
+      note("error", {{"message", std::string("re-solve ") + to_string(report.status) +
+                                     "; the previous plan keeps flying"},
+                     {"revision", revision}});
+      ++status_version_;
+      continue;
+    }
+    if (from_start) initial_plan_ = result;
+    install(std::move(result));
+  }
+}
+
+}  // namespace quadlab::server
