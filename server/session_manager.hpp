@@ -4,6 +4,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -47,7 +48,7 @@ class SessionManager {
   std::condition_variable wake_;
   bool stopping_ = false;
   std::map<std::string, std::shared_ptr<Session>> sessions_;
-  std::uint64_t next_id_ = 1;
+  std::size_t reserved_ = 0;  // slots held by creates still solving their first plan
   std::thread reaper_;
 };
 
