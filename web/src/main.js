@@ -131,6 +131,7 @@ function onPatched(patch, revision, editTime) {
   writeUrlState(app);
   if (!patch.spec) return;
   // The plan may have been drawn before the PATCH's answer arrived.
+  if (app.plan && app.plan.revision < revision) status.showPending(revision);
   if (app.drawn.revision >= revision) {
     app.metrics.planLatency.push({ scenario: app.scenario, revision, ms: app.drawn.time - editTime });
   } else {

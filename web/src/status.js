@@ -51,6 +51,11 @@ export function showSolver(plan) {
   el.solver.dataset.status = s.status;
 }
 
+export function showPending(revision) {
+  el.solver.textContent = `re-solving for rev ${revision}…`;
+  el.solver.dataset.status = 'solving';
+}
+
 export function showSolving({ revision, iteration, cost }) {
   el.solver.textContent = `solving rev ${revision} · iteration ${iteration} · cost ${cost.toPrecision(4)}`;
   el.solver.dataset.status = 'solving';
