@@ -61,8 +61,16 @@ describe('dashboard figures', () => {
     try {
       const load = await debug(page, () => {
         const nav = performance.getEntriesByType('navigation')[0];
-        return { dom: nav.domContentLoadedEventEnd, load: nav.loadEventEnd, frame: window.__quadlab.app.metrics.firstFrameMs };
+        const assets = performance.getEntriesByType('resource').filter((r) => r.name.includes('/assets/'));
+        const slowest = assets.reduce((a, b) => (b.duration > a.duration ? b : a));
+        return {
+          dom: nav.domContentLoadedEventEnd,
+          load: nav.loadEventEnd,
+          frame: window.__quadlab.app.metrics.firstFrameMs,
+          slowest: { name: slowest.name.split('/').pop(), ms: slowest.duration, bytes: slowest.encodedBodySize },
+        };
       });
+      report('page load: slowest asset fetch', load.slowest.ms, `ms (${load.slowest.name}, ${load.slowest.bytes} B on the wire)`);
       report('page load: DOMContentLoaded', load.dom, 'ms');
       report('page load: load event', load.load, 'ms');
       report('page load: first streamed frame on screen', load.frame, 'ms');
@@ -73,6 +81,7 @@ describe('dashboard figures', () => {
       const seconds = (end.t - start.t) / 1000;
       report('scene renders per second while streaming', (end.renders - start.renders) / seconds, 'fps');
       report('animation loop ticks per second', (end.ticks - start.ticks) / seconds, 'Hz');
+      report('WebGL render call (SwiftShader), mean', (end.renderMs - start.renderMs) / (end.renders - start.renders), 'ms');
       report('sim steps received per second', (end.n - start.n) / seconds, 'steps/s');
       assert.ok(end.renders > start.renders);
       assert.deepEqual(page.problems, []);

@@ -27,7 +27,7 @@ let dirty = true;
 let follow = false;
 let planRevision = null; // revision of a plan set but not yet rendered
 const position = new THREE.Vector2();
-const counters = { ticks: 0, renders: 0 };
+const counters = { ticks: 0, renders: 0, renderMs: 0 }; // for the frame-rate figures
 
 /** hooks: onPush(impulse [dvx, dvy, dω]), onPlanDrawn(revision, time). */
 export function init(element, sceneHooks) {
@@ -104,7 +104,9 @@ function animate() {
   controls.update();
   if (!dirty) return;
   dirty = false;
+  const start = performance.now();
   renderer.render(scene, camera);
+  counters.renderMs += performance.now() - start;
   counters.renders++;
   if (planRevision !== null) {
     hooks.onPlanDrawn?.(planRevision, performance.now());
