@@ -365,4 +365,36 @@ describe('quadlab dashboard', () => {
       assert.ok(Math.abs(log.x[0] - view.spec.initial_state[0]) < 0.05, 'back at the initial state');
     });
   });
+
+  test('the scene zooms with the wheel, pans with a right drag and can follow the vehicle', async () => {
+    await withPage('#scenario=circle', async (page) => {
+      const toClient = (x, y) => debug(page, ([wx, wy]) => window.__quadlab.worldToClient(wx, wy), [x, y]);
+      const scale = async () => (await toClient(1, 0)).x - (await toClient(0, 0)).x;
+      const box = await page.locator('#scene canvas').boundingBox();
+      const [cx, cy] = [box.x + box.width / 2, box.y + box.height / 2];
+
+      const before = await scale();
+      await page.mouse.move(cx, cy);
+      await page.mouse.wheel(0, -400);
+      await page.waitForFunction((s) => {
+        const q = window.__quadlab;
+        return q.worldToClient(1, 0).x - q.worldToClient(0, 0).x > s * 1.1;
+      }, before, { timeout: 5000 });
+
+      const origin = await toClient(0, 0);
+      await page.mouse.move(cx, cy);
+      await page.mouse.down({ button: 'right' });
+      await page.mouse.move(cx + 120, cy + 60, { steps: 5 });
+      await page.mouse.up({ button: 'right' });
+      const moved = await toClient(0, 0);
+      assert.ok(Math.abs(moved.x - origin.x - 120) < 15 && Math.abs(moved.y - origin.y - 60) < 15,
+        `the origin followed the drag: (${origin.x}, ${origin.y}) → (${moved.x}, ${moved.y})`);
+
+      await setCheckbox(page, 'Run', true); // "follow vehicle", the Run folder's one checkbox
+      await sleep(500);
+      const [x, , y] = (await lastState(page)).z;
+      const vehicle = await toClient(x, y);
+      assert.ok(Math.hypot(vehicle.x - cx, vehicle.y - cy) < 20, 'the camera follows the vehicle');
+    });
+  });
 });
