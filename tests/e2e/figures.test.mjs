@@ -4,6 +4,7 @@
 import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
+import os from 'node:os';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import {
@@ -75,14 +76,22 @@ describe('dashboard figures', () => {
       report('page load: load event', load.load, 'ms');
       report('page load: first streamed frame on screen', load.frame, 'ms');
 
-      const start = await debug(page, () => ({ ...window.__quadlab.sceneStats(), t: performance.now(), n: window.__quadlab.log.length }));
+      const sample = () => debug(page, () => ({
+        ...window.__quadlab.sceneStats(),
+        t: performance.now(),
+        n: window.__quadlab.log.length,
+        frames: window.__quadlab.app.metrics.frameEvents,
+      }));
+      const start = await sample();
       await sleep(5000);
-      const end = await debug(page, () => ({ ...window.__quadlab.sceneStats(), t: performance.now(), n: window.__quadlab.log.length }));
+      const end = await sample();
       const seconds = (end.t - start.t) / 1000;
       report('scene renders per second while streaming', (end.renders - start.renders) / seconds, 'fps');
       report('animation loop ticks per second', (end.ticks - start.ticks) / seconds, 'Hz');
       report('WebGL render call (SwiftShader), mean', (end.renderMs - start.renderMs) / (end.renders - start.renders), 'ms');
+      report('frame events received per second', (end.frames - start.frames) / seconds, 'Hz');
       report('sim steps received per second', (end.n - start.n) / seconds, 'steps/s');
+      report('machine load average (1 min) during the run', os.loadavg()[0], '');
       assert.ok(end.renders > start.renders);
       assert.deepEqual(page.problems, []);
     } finally {

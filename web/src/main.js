@@ -24,7 +24,7 @@ const app = {
   edits: new Map(), // revision → time of the edit that produced it (for the latency figure)
   drawn: { revision: -1, time: 0 }, // the newest plan on screen
   warned: new Set(), // revisions whose non-converged status was already announced
-  metrics: { planLatency: [], firstFrameMs: null, fps: 0, solverEvents: 0 },
+  metrics: { planLatency: [], firstFrameMs: null, fps: 0, solverEvents: 0, frameEvents: 0 },
 };
 
 const session = new Session({
@@ -66,6 +66,7 @@ function redrawRun() {
 }
 
 function onFrame(frame) {
+  app.metrics.frameEvents++;
   log.add(frame);
   const last = log.last;
   if (!last) return;
