@@ -176,6 +176,7 @@ async function start(scenario, overrides, speed) {
   redrawRun();
   try {
     const view = await session.start(mergeSpec({ scenario }, overrides), speed);
+    if (!view) return; // overtaken by a newer start
     app.spec = view.spec;
   } catch (err) {
     status.toast('error', status.describe(err, `could not start ${scenario}`));

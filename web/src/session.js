@@ -26,11 +26,19 @@ export class Session {
     this.stream = null;
     this.inFlight = false;
     this.pending = null; // {patch, editTime} waiting for the in-flight PATCH
+    this.starts = 0;
   }
 
+  /** Replaces the current session; resolves to its view, or null if a newer start overtook it. */
   async start(spec, speed) {
+    const token = ++this.starts;
     await this.stop();
     const view = await api.createSession(spec, speed);
+    if (token !== this.starts) {
+      // The user picked another scenario while this one was being created.
+      await api.deleteSession(view.id).catch(() => {});
+      return null;
+    }
     this.id = view.id;
     this.handlers.view(view);
     this.stream = api.subscribe(view.id, {
