@@ -3,7 +3,6 @@
 // projected-Newton method of Tassa, Mansard & Todorov, "Control-Limited Differential Dynamic
 // Programming" (ICRA 2014), Algorithm 3. It is the QP that the box-constrained backward pass solves
 // for the feedforward step k at each stage.
-#include <Eigen/Cholesky>
 #include <array>
 #include <cmath>
 
@@ -34,9 +33,9 @@ inline bool free_newton_step(const Mat2& H, const Vec2& g, const Vec2& x, const 
   const Vec2 grad_c = g + H * x_clamped;  // gradient with the free part removed
   step.setZero();
   if (free[0] && free[1]) {
-    Eigen::LLT<Mat2> llt(H);
-    if (llt.info() != Eigen::Success) return false;
-    step = -llt.solve(grad_c) - x;
+    Mat2 H_inv;
+    if (!spd_inverse(H, H_inv)) return false;
+    step = -H_inv * grad_c - x;
   } else {
     const int i = free[0] ? 0 : 1;
     if (!(H(i, i) > 0.0)) return false;
@@ -64,9 +63,9 @@ inline Vec2 face_enumeration(const Mat2& H, const Vec2& g, const Vec2& lo, const
     for (int b = 0; b < 3; ++b) {
       Vec2 x(a == 1 ? lo[0] : hi[0], b == 1 ? lo[1] : hi[1]);
       if (a == 0 && b == 0) {
-        Eigen::LLT<Mat2> llt(H);
-        if (llt.info() != Eigen::Success) continue;
-        x = -llt.solve(g);
+        Mat2 H_inv;
+        if (!spd_inverse(H, H_inv)) continue;
+        x = -H_inv * g;
       } else if (a == 0) {
         if (!(H(0, 0) > 0.0)) continue;
         x[0] = -(g[0] + H(0, 1) * x[1]) / H(0, 0);

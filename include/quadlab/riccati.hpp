@@ -4,7 +4,6 @@
 //   stage cost  ½ δzᵀ diag(q) δz + lzᵀ δz + ½ δuᵀ R δu + luᵀ δu
 //   dynamics    δz₊ = A δz + B δu + c      (c: the defect of a reference that is not flyable)
 // and the sweep returns the affine policy δu = K δz + k at every stage.
-#include <Eigen/Cholesky>
 #include <span>
 
 #include "quadlab/box_qp.hpp"
@@ -50,8 +49,9 @@ inline bool riccati_step(const LqStage& s, Value& V, double mu, bool boxed, Mat2
   Mat6 Qxx;
   Qxx.noalias() = s.A.transpose() * VxxA;
   Qxx.diagonal() += s.q;
-  Mat26 Qux;
-  Qux.noalias() = s.B.transpose() * VxxA;
+  Mat62 Qxu;  // = Quxᵀ = Aᵀ Vxx B; Eigen multiplies 6×6 by 6×2 far faster than 2×6 by 6×6
+  Qxu.noalias() = s.A.transpose() * VxxB;
+  const Mat26 Qux = Qxu.transpose();
   Mat2 Quu = s.R;
   Quu.noalias() += s.B.transpose() * VxxB;
   Vec6 Qx = s.lz;
@@ -62,16 +62,17 @@ inline bool riccati_step(const LqStage& s, Value& V, double mu, bool boxed, Mat2
   Mat2 Quu_reg = Quu;
   Quu_reg.diagonal().array() += mu;
   if (!boxed) {
-    Eigen::LLT<Mat2> llt(Quu_reg);
-    if (llt.info() != Eigen::Success) return false;
-    k = -llt.solve(Qu);
-    K = -llt.solve(Qux);
+    Mat2 S_inv;
+    if (!spd_inverse(Quu_reg, S_inv)) return false;
+    k.noalias() = -S_inv * Qu;
+    K.noalias() = -S_inv * Qux;
   } else {
     const BoxQpResult qp = box_qp(Quu_reg, Qu, s.du_min, s.du_max, k);
     if (!qp.ok) return false;
     k = qp.x;
-    if (qp.free[0] && qp.free[1]) {
-      K = -Eigen::LLT<Mat2>(Quu_reg).solve(Qux);
+    Mat2 S_inv;
+    if (qp.free[0] && qp.free[1] && spd_inverse(Quu_reg, S_inv)) {
+      K.noalias() = -S_inv * Qux;
     } else {
       K.setZero();  // a clamped control does not respond to δz to first order
       for (int i = 0; i < 2; ++i)

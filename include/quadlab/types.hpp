@@ -11,6 +11,17 @@ using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Mat62 = Eigen::Matrix<double, 6, 2>;
 using Mat26 = Eigen::Matrix<double, 2, 6>;
 
+// Inverse of a symmetric 2×2 matrix if it is positive definite (a > 0, det > 0). Closed form:
+// Eigen's LLT routes a 2×6 right-hand side through its general blocked triangular solver, which
+// dominated the Riccati sweep.
+inline bool spd_inverse(const Mat2& S, Mat2& S_inv) {
+  const double a = S(0, 0), b = 0.5 * (S(0, 1) + S(1, 0)), d = S(1, 1);
+  const double det = a * d - b * b;
+  if (!(a > 0.0) || !(det > 0.0)) return false;
+  S_inv << d / det, -b / det, -b / det, a / det;
+  return true;
+}
+
 // State indices, z = (x, vx, y, vy, θ, ω).
 inline constexpr int kX = 0, kVx = 1, kY = 2, kVy = 3, kTheta = 4, kOmega = 5;
 
