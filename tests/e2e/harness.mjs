@@ -53,6 +53,8 @@ export async function startServer() {
   proc.stdout.on('data', (d) => (output += d));
   proc.stderr.on('data', (d) => (output += d));
   const exited = new Promise((resolve) => proc.once('exit', resolve));
+  // Never leave a server behind, even when the test process dies early.
+  process.once('exit', () => proc.exitCode === null && proc.kill('SIGKILL'));
 
   const deadline = Date.now() + 20_000;
   for (;;) {

@@ -76,7 +76,11 @@ function onFrame(frame) {
   if (app.metrics.firstFrameMs === null) app.metrics.firstFrameMs = performance.now();
 }
 
+// A speed-only PATCH re-announces the flying plan under the new revision: not a new solve.
+const sameSolve = (a, b) => a && a.cost === b.cost && a.solve_ms === b.solve_ms && a.iterations === b.iterations;
+
 function onPlan(plan) {
+  const resent = sameSolve(app.plan?.solver, plan.solver);
   app.plan = plan;
   if (plan.z?.length) scene.showPlan(plan);
   const history = plan.solver.cost_history ?? [];
@@ -84,7 +88,7 @@ function onPlan(plan) {
   // One point per revision: a reconnect resends the current plan.
   const { revisions, ms } = app.solves;
   if (revisions.at(-1) === plan.revision) ms[ms.length - 1] = plan.solver.solve_ms;
-  else if (!(revisions.at(-1) > plan.revision)) {
+  else if (!resent && !(revisions.at(-1) > plan.revision)) {
     revisions.push(plan.revision);
     ms.push(plan.solver.solve_ms);
   }
