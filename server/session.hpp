@@ -134,7 +134,9 @@ class Session {
   // The cursor of a new stream: live from now, or resuming after the step with seq `last_id`.
   StreamCursor open_cursor(std::optional<std::uint64_t> last_id) const;
   // Waits until there is something new for `cursor` (or `deadline`, or close) and fills batch.
-  void wait_events(StreamCursor& cursor, SessionClock::time_point deadline, bool want_status, StreamBatch& batch) const;
+  // Steps are only taken from frame_due on (the stream's frame-rate cap); the rest at once.
+  void wait_events(StreamCursor& cursor, SessionClock::time_point frame_due, SessionClock::time_point deadline,
+                   bool want_status, StreamBatch& batch) const;
 
   // Last request or stream close; the manager reaps sessions idle past the timeout.
   void touch();

@@ -89,19 +89,28 @@ StreamCursor Session::open_cursor(std::optional<std::uint64_t> last_id) const {
   return c;
 }
 
-void Session::wait_events(StreamCursor& c, SessionClock::time_point deadline, bool want_status, StreamBatch& b) const {
+void Session::wait_events(StreamCursor& c, SessionClock::time_point frame_due, SessionClock::time_point deadline,
+                          bool want_status, StreamBatch& b) const {
   std::unique_lock lock(mutex_);
-  const auto fresh = [&] {
-    return stopping_ || frames_.next_seq() > c.next_step || notes_.next_seq() > c.next_note ||
-           plan_version_ != c.plan_version || status_version_ != c.status_version;
+  // Plans, notes and status go out as soon as they exist; new steps wait for the next frame slot.
+  const auto urgent = [&] {
+    return stopping_ || notes_.next_seq() > c.next_note || plan_version_ != c.plan_version ||
+           status_version_ != c.status_version;
   };
-  if (!want_status) events_cv_.wait_until(lock, deadline, fresh);
+  while (!want_status && !urgent()) {
+    const bool steps = frames_.next_seq() > c.next_step;
+    const auto now = SessionClock::now();
+    if ((steps && now >= frame_due) || now >= deadline) break;
+    events_cv_.wait_until(lock, steps ? std::min(frame_due, deadline) : deadline);
+  }
   if (stopping_) {
     b.closed = true;
     return;
   }
-  b.dropped = frames_.read_from(c.next_step, b.steps);
-  c.next_step = frames_.next_seq();
+  if (SessionClock::now() >= frame_due) {
+    b.dropped = frames_.read_from(c.next_step, b.steps);
+    c.next_step = frames_.next_seq();
+  }
   notes_.read_from(c.next_note, b.notes);  // a lagging stream just misses old solver iterations
   c.next_note = notes_.next_seq();
   if (plan_version_ != c.plan_version) {

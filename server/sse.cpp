@@ -7,7 +7,6 @@
 
 #include <chrono>
 #include <string>
-#include <thread>
 
 #include "session_json.hpp"
 
@@ -51,11 +50,9 @@ class EventStream {
       out += "retry: 1000\n\n";  // EventSource reconnects after 1 s, sending Last-Event-ID
     }
     // At most one frame per kFrameInterval: the steps in between gather in the session's ring.
-    if (SessionClock::now() < next_frame_) std::this_thread::sleep_until(next_frame_);
-    const auto now = SessionClock::now();
-    const bool status_due = now >= next_status_;
+    const bool status_due = SessionClock::now() >= next_status_;
     StreamBatch batch;
-    session_->wait_events(cursor_, std::min(next_status_, next_heartbeat_), status_due, batch);
+    session_->wait_events(cursor_, next_frame_, std::min(next_status_, next_heartbeat_), status_due, batch);
     if (batch.closed) {  // deleted or reaped: end the response cleanly
       sink.done();
       return true;
