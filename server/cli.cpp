@@ -5,6 +5,7 @@
 #include <iterator>
 
 #include "api_error.hpp"
+#include "json_parse.hpp"
 #include "quadlab/run.hpp"
 #include "quadlab/scenarios.hpp"
 #include "result_codec.hpp"
@@ -26,8 +27,9 @@ json read_spec_file(const std::string& path) {
   std::istream& in = path == "-" ? std::cin : file;
   const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
   try {
-    return json::parse(text);
-  } catch (const json::parse_error& e) {
+    return parse_json(text);
+  } catch (const ApiError& e) {
+    if (e.code != "bad_json") throw;
     throw ApiError(400, "bad_json", e.what(), "--spec");
   }
 }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cctype>
 
+#include "json_parse.hpp"
+
 namespace quadlab::server {
 
 using nlohmann::json;
@@ -34,11 +36,7 @@ json read_json_body(const httplib::Request& req) {
   if (type != "application/json")
     throw ApiError(415, "unsupported_media_type",
                    "the body must be application/json" + (type.empty() ? std::string() : ", not " + type));
-  try {
-    return json::parse(req.body);
-  } catch (const json::parse_error& e) {
-    throw ApiError(400, "bad_json", e.what());
-  }
+  return parse_json(req.body);
 }
 
 json error_to_json(const ApiError& e) {

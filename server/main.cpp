@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--spec", run.spec_path, "A JSON spec merged over the scenario's defaults ('-': stdin)");
   run_cmd->add_option("--format", run.format, "json or csv")->capture_default_str();
   run_cmd->add_flag("--disturbance", run.disturbance, "Turn the random pushes on");
-  CLI::Option* seed_opt = run_cmd->add_option("--seed", seed, "Seed of the pushes (disturbance.seed)");
+  CLI::Option* seed_opt =
+      run_cmd->add_option("--seed", seed, "Seed of the pushes (disturbance.seed)")->check(CLI::NonNegativeNumber);
 
   app.add_subcommand("scenarios", "Print every scenario's default spec (as GET /api/scenarios)");
 

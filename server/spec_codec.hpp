@@ -37,9 +37,10 @@ void validate_model(const ModelParams& model, const std::string& path = "model")
 
 inline constexpr int kMaxHorizon = 100000;
 // iLQR work cap, in steps × iterations: horizon × max_iterations above this is a 422 on
-// controller.max_iterations, so no request can hold a worker for long. One iteration costs about
-// 0.4 ms per 1000 steps here (up to ~1 ms when the line search backtracks), so the cap is a
-// worst case of roughly 5–12 s; the study's tasks (1000 × 100) use 1% of it.
-inline constexpr long long kIlqrWorkBudget = 12'000'000;
+// controller.max_iterations, so no request holds a worker for long. Measured on the 2-core dev
+// machine: an iteration costs ~0.4 ms per 1000 steps when its first step is accepted and ~2.2 ms
+// when the line search backtracks all the way, so the cap bounds a solve at roughly 2–9 s. The
+// study's tasks (1000 steps × 100 iterations) use 2.5% of it.
+inline constexpr long long kIlqrWorkBudget = 4'000'000;
 
 }  // namespace quadlab::server
