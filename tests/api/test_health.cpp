@@ -18,3 +18,38 @@ TEST_F(ServerTest, HealthSaysOkWithVersionAndSessionCount) {
 
 }  // namespace
 }  // namespace quadlab::test
+
+namespace quadlab::test {
+namespace {
+
+TEST_F(ServerTest, ScenariosListsEveryScenarioWithItsSpec) {
+  const auto res = cli_.Get("/api/scenarios");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200);
+  const auto list = body_json(res)["scenarios"];
+  ASSERT_EQ(list.size(), scenarios().size());
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    EXPECT_EQ(list[i]["name"], scenarios()[i].name);
+    EXPECT_EQ(list[i]["description"], scenarios()[i].description);
+    EXPECT_EQ(list[i]["spec"]["scenario"], scenarios()[i].name);
+  }
+}
+
+TEST_F(ServerTest, ScenarioByNameIsItsDefaultSpecAndRoundTrips) {
+  for (const Scenario& s : scenarios()) {
+    const auto res = cli_.Get("/api/scenarios/" + s.name);
+    ASSERT_TRUE(res);
+    ASSERT_EQ(res->status, 200);
+    const nlohmann::json spec = body_json(res);
+    EXPECT_EQ(spec["scenario"], s.name);
+    EXPECT_EQ(spec["horizon"], s.spec.horizon);
+    // Sending the default spec back changes nothing.
+    const auto run = post_json(cli_, "/api/runs", spec);
+    ASSERT_TRUE(run);
+    ASSERT_EQ(run->status, 200) << s.name << ": " << run->body.substr(0, 200);
+    EXPECT_EQ(body_json(run)["spec"], spec) << s.name;
+  }
+}
+
+}  // namespace
+}  // namespace quadlab::test

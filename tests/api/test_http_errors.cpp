@@ -1,0 +1,145 @@
+// The error shape for what is not a validation error: unknown routes, wrong methods, bodies that
+// are too large (chunked too), not JSON, or not valid JSON. The server stays up after each.
+#include "raw_http.hpp"
+#include "route_table.hpp"
+#include "server_fixture.hpp"
+
+namespace quadlab::test {
+namespace {
+
+using nlohmann::json;
+
+void expect_healthy(httplib::Client& cli) {
+  const auto res = cli.Get("/api/health");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+}
+
+TEST_F(ServerTest, UnknownApiRoutesAre404) {
+  for (const char* path : {"/api", "/api/", "/api/nope", "/api/health/x", "/api/scenarios/hover/x", "/api/sessions/a/b"})
+    expect_error(cli_.Get(path), 404, "not_found", nullptr);
+  expect_error(post_json(cli_, "/api/nope", json::object()), 404, "not_found", nullptr);
+}
+
+TEST_F(ServerTest, UnknownScenarioIs404) {
+  expect_error(cli_.Get("/api/scenarios/nope"), 404, "not_found", nullptr);
+}
+
+TEST_F(ServerTest, WrongMethodIs405WithAllow) {
+  struct Case {
+    const char* method;
+    const char* path;
+    const char* allow;
+  };
+  const Case cases[] = {
+      {"POST", "/api/health", "GET"},
+      {"DELETE", "/api/runs", "POST"},
+      {"GET", "/api/runs", "POST"},
+      {"PUT", "/api/sessions/abc", "GET, PATCH, DELETE"},
+      {"GET", "/api/sessions", "POST"},
+      {"PATCH", "/api/openapi.json", "GET"},
+      {"OPTIONS", "/api/lqr", "POST"},
+  };
+  for (const Case& c : cases) {
+    httplib::Request req;
+    req.method = c.method;
+    req.path = c.path;
+    const auto res = cli_.send(req);
+    expect_error(res, 405, "method_not_allowed", nullptr);
+    EXPECT_EQ(res->get_header_value("Allow"), c.allow) << c.method << " " << c.path;
+  }
+}
+
+TEST_F(ServerTest, NotJsonIs415) {
+  expect_error(cli_.Post("/api/runs", "horizon=10", "application/x-www-form-urlencoded"), 415,
+               "unsupported_media_type", nullptr);
+  expect_error(cli_.Post("/api/lqr", "{}", "text/plain"), 415, "unsupported_media_type", nullptr);
+}
+
+TEST_F(ServerTest, JsonContentTypeMayCarryParameters) {
+  const auto res = cli_.Post("/api/runs", R"({"horizon": 5})", "Application/JSON; charset=utf-8");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200) << res->body;
+}
+
+TEST_F(ServerTest, InvalidJsonIs400) {
+  for (const char* body : {"{", "{\"horizon\": }", "[1, 2,]", "nul", "{\"a\": 1} trailing", "\xff\xfe"})
+    expect_error(cli_.Post("/api/runs", body, "application/json"), 400, "bad_json", nullptr);
+  expect_healthy(cli_);
+}
+
+TEST_F(ServerTest, DeeplyNestedJsonDoesNotCrash) {
+  const std::string deep = std::string(400000, '[') + std::string(400000, ']');
+  const auto res = cli_.Post("/api/runs", deep, "application/json");
+  expect_error(res, 422, "invalid_field", nullptr);
+  expect_healthy(cli_);
+}
+
+TEST_F(ServerTest, BodyOverOneMebibyteIs413) {
+  const std::string big = "{\"horizon\": 5, \"pad\": \"" + std::string(2 << 20, 'x') + "\"}";
+  expect_error(cli_.Post("/api/runs", big, "application/json"), 413, "payload_too_large", nullptr);
+  expect_healthy(cli_);
+}
+
+// cpp-httplib 0.11.4 does not apply set_payload_max_length to chunked bodies; bounded() does.
+TEST_F(ServerTest, ChunkedBodyOverOneMebibyteIs413) {
+  const std::size_t total = 6 << 20;  // 6 MiB in 64 KiB chunks
+  const std::string chunk(64 << 10, ' ');
+  const auto res = cli_.Post(
+      "/api/runs",
+      [&](std::size_t offset, httplib::DataSink& sink) {
+        if (offset >= total) {
+          sink.done();
+          return true;
+        }
+        return sink.write(chunk.data(), chunk.size());
+      },
+      "application/json");
+  expect_error(res, 413, "payload_too_large", nullptr);
+  httplib::Client fresh = server_.client();
+  expect_healthy(fresh);
+}
+
+TEST_F(ServerTest, SmallChunkedBodyIsRead) {
+  const std::string body = R"({"horizon": 7})";
+  const auto res = cli_.Post(
+      "/api/runs",
+      [&](std::size_t offset, httplib::DataSink& sink) {
+        if (offset == 0) sink.write(body.data(), body.size());
+        else sink.done();
+        return true;
+      },
+      "application/json");
+  ASSERT_TRUE(res);
+  ASSERT_EQ(res->status, 200) << res->body;
+  EXPECT_EQ(body_json(res)["t"].size(), 8u);
+}
+
+// Routes registered without bounded() would buffer a chunked body whole; they refuse it instead.
+TEST_F(ServerTest, ChunkedBodiesOnUnboundedRoutesAre411) {
+  for (const server::Route& route : server::api_routes()) {
+    if (route.request.empty() || route.bounded_body) continue;
+    std::string path(route.path);
+    if (const auto open = path.find('{'); open != std::string::npos)
+      path.replace(open, path.find('}') - open + 1, "nope");
+    const RawResponse res = raw_request(server_.port(), std::string(route.method) + " " + path +
+                                                            " HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
+                                                            "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n");
+    EXPECT_EQ(res.status, 411) << route.method << " " << path;
+    EXPECT_NE(res.body.find("length_required"), std::string::npos) << res.body;
+  }
+}
+
+TEST_F(ServerTest, GarbageRequestsGetAnAnswerOrAClose) {
+  for (const char* request : {"\r\n\r\n", "GET\r\n\r\n", "NOT A REQUEST\r\n\r\n", "GET / HTTP/9.9\r\n\r\n",
+                              "POST /api/runs HTTP/1.1\r\nContent-Length: -5\r\n\r\n",
+                              "POST /api/runs HTTP/1.1\r\nContent-Length: 99999999999999999999\r\n\r\n",
+                              "POST /api/runs HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\nzz\r\n"}) {
+    const RawResponse res = raw_request(server_.port(), request);
+    EXPECT_TRUE(res.status == 0 || res.status >= 400) << request << " → " << res.status;
+  }
+  expect_healthy(cli_);
+}
+
+}  // namespace
+}  // namespace quadlab::test

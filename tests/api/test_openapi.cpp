@@ -1,0 +1,97 @@
+// GET /api/openapi.json stays true: it documents exactly the route table, every $ref resolves,
+// and every documented route answers (none falls through to "no route" or 405).
+#include <functional>
+#include <set>
+
+#include "route_table.hpp"
+#include "server_fixture.hpp"
+
+namespace quadlab::test {
+namespace {
+
+using nlohmann::json;
+
+json fetch_document(httplib::Client& cli) {
+  const auto res = cli.Get("/api/openapi.json");
+  EXPECT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  return body_json(res);
+}
+
+std::string lower(std::string_view s) {
+  std::string out(s);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+TEST_F(ServerTest, OpenApiDocumentsExactlyTheRouteTable) {
+  const json doc = fetch_document(cli_);
+  EXPECT_EQ(doc["openapi"].get<std::string>().substr(0, 2), "3.");
+  std::set<std::string> documented, table;
+  for (const auto& [path, ops] : doc["paths"].items())
+    for (const auto& [method, op] : ops.items()) {
+      documented.insert(method + " " + path);
+      EXPECT_TRUE(op.contains("responses")) << method << " " << path;
+    }
+  for (const server::Route& r : server::api_routes()) table.insert(lower(r.method) + " " + std::string(r.path));
+  EXPECT_EQ(documented, table);
+  // The contract's routes, docs/API.md "Endpoints" and "Live sessions".
+  for (const char* route : {"get /api/health", "get /api/scenarios", "get /api/scenarios/{name}", "post /api/runs",
+                            "post /api/linearize", "post /api/lqr", "get /api/openapi.json", "post /api/sessions",
+                            "get /api/sessions/{id}", "patch /api/sessions/{id}", "delete /api/sessions/{id}",
+                            "post /api/sessions/{id}/commands", "get /api/sessions/{id}/events"})
+    EXPECT_TRUE(table.count(route)) << route;
+}
+
+TEST_F(ServerTest, OpenApiRefsResolve) {
+  const json doc = fetch_document(cli_);
+  const json& schemas = doc["components"]["schemas"];
+  std::function<void(const json&)> walk = [&](const json& j) {
+    if (j.is_object()) {
+      if (j.contains("$ref")) {
+        const std::string ref = j["$ref"];
+        const std::string prefix = "#/components/schemas/";
+        ASSERT_EQ(ref.rfind(prefix, 0), 0u) << ref;
+        EXPECT_TRUE(schemas.contains(ref.substr(prefix.size()))) << ref;
+      }
+      for (const auto& [key, value] : j.items()) walk(value);
+    } else if (j.is_array()) {
+      for (const json& value : j) walk(value);
+    }
+  };
+  walk(doc);
+}
+
+// A route answers when something other than the router's fallbacks speaks: not 405, and not the
+// "no route" 404 that httplib gives a path no handler is registered for.
+TEST_F(ServerTest, EveryDocumentedRouteAnswers) {
+  for (const server::Route& r : server::api_routes()) {
+    std::string path(r.path);
+    if (const auto open = path.find('{'); open != std::string::npos)
+      path.replace(open, path.find('}') - open + 1, r.path.find("scenarios") != std::string_view::npos ? "hover" : "nope");
+    httplib::Request req;
+    req.method = std::string(r.method);
+    req.path = path;
+    if (!r.request.empty()) {
+      req.body = "{}";
+      req.set_header("Content-Type", "application/json");
+    }
+    int stream_status = 0;
+    if (r.content_type == "text/event-stream") {
+      // An open stream never ends: stop after the head when it is a 200, read the body otherwise.
+      req.response_handler = [&](const httplib::Response& head) {
+        stream_status = head.status;
+        return head.status != 200;
+      };
+    }
+    const auto res = cli_.send(req);
+    if (stream_status == 200) continue;
+    ASSERT_TRUE(res) << r.method << " " << path;
+    EXPECT_NE(res->status, 405) << r.method << " " << path;
+    if (res->status == 404)
+      EXPECT_EQ(res->body.find("no route"), std::string::npos) << r.method << " " << path << ": " << res->body;
+  }
+}
+
+}  // namespace
+}  // namespace quadlab::test
