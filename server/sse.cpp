@@ -16,7 +16,7 @@ namespace {
 
 constexpr auto kFrameInterval = std::chrono::microseconds(1'000'000 / kMaxFramesPerSecond);
 constexpr auto kStatusInterval = std::chrono::seconds(1);   // status at least this often
-constexpr auto kHeartbeatInterval = std::chrono::seconds(15);  // a comment when nothing else went out
+constexpr auto kHeartbeatInterval = std::chrono::seconds(15);  // a comment, for proxies that time out idle-looking streams
 
 void append_event(std::string& out, const char* event, const std::string& data, const std::string* id = nullptr) {
   out += "event: ";
@@ -68,9 +68,11 @@ class EventStream {
       append_event(out, "frame", frame_event_data(batch.steps, batch.dropped), &id);
       next_frame_ = SessionClock::now() + kFrameInterval;
     }
-    if (out.empty() && SessionClock::now() >= next_heartbeat_) out = ": keep-alive\n\n";
+    if (SessionClock::now() >= next_heartbeat_) {
+      out += ": keep-alive\n\n";
+      next_heartbeat_ = SessionClock::now() + kHeartbeatInterval;
+    }
     if (out.empty()) return true;
-    next_heartbeat_ = SessionClock::now() + kHeartbeatInterval;
     return sink.write(out.data(), out.size());
   }
 
