@@ -12,7 +12,8 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(QUADLAB_BUILD_SERVER "Build the quadlab server and CLI" ON)
 option(QUADLAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(QUADLAB_BUILD_BENCH "Build the Google Benchmark suites" ON)
-option(QUADLAB_NATIVE "Tune for this CPU (-march=native)" ON)
+# Off by default: it measured no faster here and makes Eigen-heavy files compile ~1.8× slower.
+option(QUADLAB_NATIVE "Tune for this CPU (-march=native)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(QUADLAB_NATIVE)
