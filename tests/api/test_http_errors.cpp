@@ -1,5 +1,7 @@
 // The error shape for what is not a validation error: unknown routes, wrong methods, bodies that
 // are too large (chunked too), not JSON, or not valid JSON. The server stays up after each.
+#include <future>
+
 #include "raw_http.hpp"
 #include "route_table.hpp"
 #include "server_fixture.hpp"
@@ -8,6 +10,14 @@ namespace quadlab::test {
 namespace {
 
 using nlohmann::json;
+
+// "/api/sessions/{id}/commands" → "/api/sessions/nope/commands"
+std::string concrete_path(std::string_view pattern) {
+  std::string path(pattern);
+  for (auto open = path.find('{'); open != std::string::npos; open = path.find('{'))
+    path.replace(open, path.find('}') - open + 1, "nope");
+  return path;
+}
 
 void expect_healthy(httplib::Client& cli) {
   const auto res = cli.Get("/api/health");
@@ -81,6 +91,29 @@ TEST_F(ServerTest, BodyOverOneMebibyteIs413) {
   expect_healthy(cli_);
 }
 
+// Routes with plain handlers get httplib's own Content-Length check, in the same error shape.
+TEST_F(ServerTest, BodyOverOneMebibyteIs413OnEveryBodyRoute) {
+  const std::string big = "{\"pad\": \"" + std::string(2 << 20, 'x') + "\"}";
+  for (const server::Route& route : server::api_routes()) {
+    if (route.request.empty()) continue;
+    httplib::Request req;
+    req.method = std::string(route.method);
+    req.path = concrete_path(route.path);
+    req.body = big;
+    req.set_header("Content-Type", "application/json");
+    httplib::Client cli = server_.client();
+    expect_error(cli.send(req), 413, "payload_too_large", nullptr);
+  }
+  expect_healthy(cli_);
+}
+
+TEST_F(ServerTest, HeadOfAnApiGetHasNoBody) {
+  const auto res = cli_.Head("/api/health");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200);
+  EXPECT_TRUE(res->body.empty());
+}
+
 // cpp-httplib 0.11.4 does not apply set_payload_max_length to chunked bodies; bounded() does.
 TEST_F(ServerTest, ChunkedBodyOverOneMebibyteIs413) {
   const std::size_t total = 6 << 20;  // 6 MiB in 64 KiB chunks
@@ -119,9 +152,7 @@ TEST_F(ServerTest, SmallChunkedBodyIsRead) {
 TEST_F(ServerTest, ChunkedBodiesOnUnboundedRoutesAre411) {
   for (const server::Route& route : server::api_routes()) {
     if (route.request.empty() || route.bounded_body) continue;
-    std::string path(route.path);
-    if (const auto open = path.find('{'); open != std::string::npos)
-      path.replace(open, path.find('}') - open + 1, "nope");
+    const std::string path = concrete_path(route.path);
     const RawResponse res = raw_request(server_.port(), std::string(route.method) + " " + path +
                                                             " HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n"
                                                             "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n");
@@ -130,13 +161,19 @@ TEST_F(ServerTest, ChunkedBodiesOnUnboundedRoutesAre411) {
   }
 }
 
+// Each waits out the server's read timeout at worst, so they go at once.
 TEST_F(ServerTest, GarbageRequestsGetAnAnswerOrAClose) {
-  for (const char* request : {"\r\n\r\n", "GET\r\n\r\n", "NOT A REQUEST\r\n\r\n", "GET / HTTP/9.9\r\n\r\n",
-                              "POST /api/runs HTTP/1.1\r\nContent-Length: -5\r\n\r\n",
-                              "POST /api/runs HTTP/1.1\r\nContent-Length: 99999999999999999999\r\n\r\n",
-                              "POST /api/runs HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\nzz\r\n"}) {
-    const RawResponse res = raw_request(server_.port(), request);
-    EXPECT_TRUE(res.status == 0 || res.status >= 400) << request << " → " << res.status;
+  const std::vector<std::string> requests = {
+      "\r\n\r\n", "GET\r\n\r\n", "NOT A REQUEST\r\n\r\n", "GET / HTTP/9.9\r\n\r\n",
+      "POST /api/runs HTTP/1.1\r\nContent-Length: -5\r\n\r\n",
+      "POST /api/runs HTTP/1.1\r\nContent-Length: 99999999999999999999\r\n\r\n",
+      "POST /api/runs HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\nzz\r\n"};
+  std::vector<std::future<RawResponse>> answers;
+  for (const std::string& request : requests)
+    answers.push_back(std::async(std::launch::async, [&, request] { return raw_request(server_.port(), request); }));
+  for (std::size_t i = 0; i < requests.size(); ++i) {
+    const int status = answers[i].get().status;
+    EXPECT_TRUE(status == 0 || status >= 400) << requests[i] << " → " << status;
   }
   expect_healthy(cli_);
 }
