@@ -73,6 +73,8 @@ function onFrame(frame) {
   scene.showVehicle(last.z, last.u, last.zDes);
   scene.showTrail(log);
   refreshPlots();
+  // Status events come about once a second; the clock in the bar follows the frames.
+  if (app.run) status.showRun({ ...app.run, t: last.t, step: last.n }, log.dropped);
   if (app.metrics.firstFrameMs === null) app.metrics.firstFrameMs = performance.now();
 }
 
