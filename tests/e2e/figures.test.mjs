@@ -1,6 +1,6 @@
 // Figures of the dashboard, measured against the real server and printed (not asserted as
 // timings): frame rate while streaming, slider-to-plan delay, load time, bundle size. Also makes
-// docs/dashboard.png, the screenshot the README shows.
+// the screenshot the README shows (docs/dashboard.png, with QUADLAB_UPDATE_DOCS=1).
 import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
@@ -114,19 +114,21 @@ describe('dashboard figures', () => {
     });
   }
 
-  test('docs/dashboard.png: the flip in flight', async () => {
+  test('the dashboard screenshot: the flip in flight', async () => {
     const page = await openDashboard(browser.context, `${server.url}/#scenario=hover`);
     try {
       await selectOption(page, 'scenario', 'flip');
       await waitForRun(page, 'flip');
       // Mid-flip: the vehicle is near the top of its loop around t = 4.6 s.
       await page.waitForFunction(() => window.__quadlab.log.last.t > 4.6, null, { timeout: 20_000 });
-      const file = path.join(REPO, 'docs/dashboard.png');
+      // Written to tests/e2e/output/ always, and over the committed docs/dashboard.png only when
+      // asked (QUADLAB_UPDATE_DOCS=1), so a test run leaves the work tree clean.
+      const file = screenshotPath('dashboard');
       await page.screenshot({ path: file });
-      fs.copyFileSync(file, screenshotPath('dashboard'));
+      if (process.env.QUADLAB_UPDATE_DOCS === '1') fs.copyFileSync(file, path.join(REPO, 'docs/dashboard.png'));
       const kib = fs.statSync(file).size / 1024;
-      report('docs/dashboard.png size', kib, 'KiB');
-      assert.ok(kib < 200, `docs/dashboard.png is ${kib.toFixed(0)} KiB`);
+      report('dashboard screenshot size', kib, 'KiB');
+      assert.ok(kib < 200, `the screenshot is ${kib.toFixed(0)} KiB`);
       assert.deepEqual(page.problems, []);
     } finally {
       await page.close();
