@@ -151,7 +151,11 @@ TEST(Runs, ConcurrentSolvesPastTheCapAre429) {
   std::thread slow([&] {
     httplib::Client cli = server.client();
     // ~a second of iLQR: 4000 steps, up to 200 iterations.
-    post_json(cli, "/api/runs", {{"scenario", "flip"}, {"horizon", 4000}, {"controller", {{"max_iterations", 200}, {"tolerance", 1e-12}}}});
+    // The short requests below can hold the one slot when this arrives: retry until it runs.
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+      const auto res = post_json(cli, "/api/runs", {{"scenario", "flip"}, {"horizon", 4000}, {"controller", {{"max_iterations", 200}, {"tolerance", 1e-12}}}});
+      if (!res || res->status != 429) break;
+    }
     slow_done = true;
   });
   httplib::Client cli = server.client();
