@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <thread>
 
+#include <sys/socket.h>
+
 #include "http_util.hpp"
 #include "rest_routes.hpp"
 #include "route_table.hpp"
@@ -100,6 +102,12 @@ void App::install_handlers() {
   const int threads = std::max<int>(config_.threads, static_cast<int>(config_.sessions.max_sessions) + 16);
   http_.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   http_.set_payload_max_length(kMaxBodyBytes);
+  // httplib's default adds SO_REUSEPORT, which lets a second `quadlab serve` bind the same port
+  // and silently take half the connections; SO_REUSEADDR alone still allows a quick restart.
+  http_.set_socket_options([](socket_t sock) {
+    const int yes = 1;
+    ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  });
   http_.set_pre_routing_handler([root = config_.web_root](const httplib::Request& req, httplib::Response& res) {
     request_started = Clock::now();
     const bool api = req.path == "/api" || req.path.rfind("/api/", 0) == 0;

@@ -53,3 +53,16 @@ TEST_F(ServerTest, ScenarioByNameIsItsDefaultSpecAndRoundTrips) {
 
 }  // namespace
 }  // namespace quadlab::test
+
+namespace quadlab::test {
+namespace {
+
+// httplib's default SO_REUSEPORT would let a second server share the port unnoticed.
+TEST(Serve, ASecondServerCannotTakeTheSamePort) {
+  TestServer first;
+  server::App second(TestServer::default_config());
+  EXPECT_FALSE(second.http().bind_to_port("127.0.0.1", first.port()));
+}
+
+}  // namespace
+}  // namespace quadlab::test
