@@ -35,7 +35,8 @@ bool is_chunked(const httplib::Request& req) {
 }
 
 // Answers before httplib reads the body. The body then still sits unread on the connection, so
-// the connection is closed after this answer rather than read as the next request.
+// the answer tells the client to close it (httplib would read the rest as the next request and
+// close on the first line that is not one).
 Server::HandlerResponse refuse(const httplib::Request& req, httplib::Response& res, const ApiError& error) {
   if (has_body(req)) res.set_header("Connection", "close");
   send_error(res, error);
@@ -55,6 +56,15 @@ Server::HandlerResponse route_api(const httplib::Request& req, httplib::Response
   if (is_chunked(req) && !route->bounded_body)
     return refuse(req, res, ApiError(411, "length_required", "send this body with a Content-Length"));
   return Server::HandlerResponse::Unhandled;
+}
+
+// A request with neither Content-Length nor chunked encoding has no body (RFC 9112 §6.3), but
+// httplib 0.11.4 reads such a body until the connection closes, so `curl -X POST` would wait out
+// the read timeout. Saying Content-Length: 0 makes it read nothing. The Request is httplib's own
+// non-const object, handed to this hook as const.
+void no_length_means_no_body(const httplib::Request& req) {
+  if (!req.has_header("Content-Length") && !req.has_header("Transfer-Encoding"))
+    const_cast<httplib::Request&>(req).set_header("Content-Length", "0");
 }
 
 // Outside /api only files are served, and only to GET and HEAD.
@@ -110,6 +120,7 @@ void App::install_handlers() {
   });
   http_.set_pre_routing_handler([root = config_.web_root](const httplib::Request& req, httplib::Response& res) {
     request_started = Clock::now();
+    no_length_means_no_body(req);
     const bool api = req.path == "/api" || req.path.rfind("/api/", 0) == 0;
     return api ? route_api(req, res) : route_static(req, res, root);
   });

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <sstream>
 
+#include "raw_http.hpp"
 #include "server_fixture.hpp"
 
 namespace quadlab::test {
@@ -82,6 +83,14 @@ TEST_F(ServerTest, EmptyBodyRunsHover) {
   ASSERT_TRUE(res);
   ASSERT_EQ(res->status, 200);
   EXPECT_EQ(body_json(res)["spec"]["scenario"], "hover");
+}
+
+// `curl -X POST` sends no Content-Length: no body, answered at once rather than after a timeout.
+TEST_F(ServerTest, PostWithoutLengthRunsHoverAtOnce) {
+  const auto started = std::chrono::steady_clock::now();
+  const RawResponse res = raw_request(server_.port(), "POST /api/runs HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  EXPECT_EQ(res.status, 200);
+  EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(2));
 }
 
 TEST_F(ServerTest, PushesAreReproducibleBySeed) {
