@@ -1,8 +1,8 @@
 #include "cli.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <iterator>
 
 #include "api_error.hpp"
 #include "json_parse.hpp"
@@ -17,15 +17,27 @@ using nlohmann::json;
 
 namespace {
 
+// At most kMaxDocumentBytes, like a request body: /dev/zero or a log file is not read whole.
+std::string read_bounded(std::istream& in, const std::string& path) {
+  std::string text(kMaxDocumentBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw ApiError(400, "bad_input", "cannot read " + path, "--spec");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxDocumentBytes)
+    throw ApiError(400, "bad_input", path + " is over " + std::to_string(kMaxDocumentBytes) + " bytes", "--spec");
+  return text;
+}
+
 json read_spec_file(const std::string& path) {
   if (path.empty()) return json::object();
   std::ifstream file;
   if (path != "-") {
-    file.open(path);
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw ApiError(400, "bad_input", path + " is a directory", "--spec");
+    file.open(path, std::ios::binary);
     if (!file) throw ApiError(400, "bad_input", "cannot read " + path, "--spec");
   }
-  std::istream& in = path == "-" ? std::cin : file;
-  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  const std::string text = read_bounded(path == "-" ? std::cin : file, path);
   try {
     return parse_json(text);
   } catch (const ApiError& e) {

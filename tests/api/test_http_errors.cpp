@@ -81,7 +81,7 @@ TEST_F(ServerTest, InvalidJsonIs400) {
 TEST_F(ServerTest, DeeplyNestedJsonDoesNotCrash) {
   const std::string deep = std::string(400000, '[') + std::string(400000, ']');
   const auto res = cli_.Post("/api/runs", deep, "application/json");
-  expect_error(res, 422, "invalid_field", nullptr);
+  expect_error(res, 400, "too_deep", nullptr);  // past kMaxJsonDepth, before any field reader
   expect_healthy(cli_);
 }
 
