@@ -1,7 +1,9 @@
 #include "app.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <chrono>
+#include <optional>
 #include <cstdio>
 #include <thread>
 
@@ -12,6 +14,7 @@
 #include "route_table.hpp"
 #include "session_routes.hpp"
 #include "solve_gate.hpp"
+#include "sse.hpp"
 #include "static_files.hpp"
 
 namespace quadlab::server {
@@ -24,19 +27,44 @@ using httplib::Server;
 // httplib runs the pre-routing handler and the logger of one request on the same worker thread.
 thread_local Clock::time_point request_started;
 
-bool is_chunked(const httplib::Request& req);
-
-bool has_body(const httplib::Request& req) {
-  return is_chunked(req) || (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0");
+std::string lower_trimmed(std::string s) {
+  const auto space = [](unsigned char c) { return std::isspace(c) != 0; };
+  s.erase(s.begin(), std::find_if_not(s.begin(), s.end(), space));
+  s.erase(std::find_if_not(s.rbegin(), s.rend(), space).base(), s.end());
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
 }
 
+// Header values compare case-insensitively (RFC 9110 §5.5): httplib takes "Chunked" as chunked.
 bool is_chunked(const httplib::Request& req) {
-  return req.get_header_value("Transfer-Encoding").find("chunked") != std::string::npos;
+  return lower_trimmed(req.get_header_value("Transfer-Encoding")) == "chunked";
+}
+
+bool has_body(const httplib::Request& req) {
+  return req.has_header("Transfer-Encoding") || req.get_header_value_count("Content-Length") > 1 ||
+         (req.has_header("Content-Length") && req.get_header_value("Content-Length") != "0");
+}
+
+// A body whose length two readers could read two ways is refused (RFC 9112 §6.3): httplib would
+// take "abc" as 0, use the first of two lengths, and ignore a coding it does not know.
+std::optional<ApiError> ambiguous_framing(const httplib::Request& req) {
+  const auto bad = [](std::string message) { return ApiError(400, "bad_request", std::move(message)); };
+  if (req.has_header("Transfer-Encoding")) {
+    if (req.get_header_value_count("Transfer-Encoding") > 1 || !is_chunked(req))
+      return bad("Transfer-Encoding: only chunked is supported");
+    if (req.has_header("Content-Length")) return bad("Content-Length and Transfer-Encoding together");
+  }
+  if (req.get_header_value_count("Content-Length") > 1) return bad("more than one Content-Length");
+  if (req.has_header("Content-Length")) {
+    const std::string length = req.get_header_value("Content-Length");
+    if (length.empty() || length.size() > 19 || length.find_first_not_of("0123456789") != std::string::npos)
+      return bad("Content-Length must be a decimal number");
+  }
+  return std::nullopt;
 }
 
 // Answers before httplib reads the body. The body then still sits unread on the connection, so
-// the answer tells the client to close it (httplib would read the rest as the next request and
-// close on the first line that is not one).
+// the answer says Connection: close, and GuardedServer closes it (it is never read as a request).
 Server::HandlerResponse refuse(const httplib::Request& req, httplib::Response& res, const ApiError& error) {
   if (has_body(req)) res.set_header("Connection", "close");
   send_error(res, error);
@@ -46,6 +74,7 @@ Server::HandlerResponse refuse(const httplib::Request& req, httplib::Response& r
 // 404 and 405 (with Allow) from the route table; 411 for a chunked body on a route that would
 // buffer it whole (one not registered through bounded()).
 Server::HandlerResponse route_api(const httplib::Request& req, httplib::Response& res) {
+  if (const auto error = ambiguous_framing(req)) return refuse(req, res, *error);
   const std::string allow = allowed_methods(req.path);
   if (allow.empty()) return refuse(req, res, ApiError(404, "not_found", "no route " + req.path));
   const Route* route = find_route(req.method == "HEAD" ? "GET" : req.method, req.path);
@@ -69,6 +98,7 @@ void no_length_means_no_body(const httplib::Request& req) {
 
 // Outside /api only files are served, and only to GET and HEAD.
 Server::HandlerResponse route_static(const httplib::Request& req, httplib::Response& res, const std::string& root) {
+  if (const auto error = ambiguous_framing(req)) return refuse(req, res, *error);
   if (req.method == "GET" || req.method == "HEAD") return Server::HandlerResponse::Unhandled;
   if (!resolve_static(root, req.path)) return refuse(req, res, ApiError(404, "not_found", "no file " + req.path));
   res.set_header("Allow", "GET, HEAD");
@@ -98,10 +128,14 @@ App::App(AppConfig config)
     : config_(std::move(config)),
       sessions_(config_.sessions),
       solves_(std::make_unique<SolveGate>(
-          config_.max_solves > 0 ? config_.max_solves : int(std::max(2u, std::thread::hardware_concurrency())))) {
+          config_.max_solves > 0 ? config_.max_solves : int(std::max(2u, std::thread::hardware_concurrency())))),
+      // Every open event stream holds a worker for as long as it is open; leave room for REST calls.
+      http_(std::max<int>(config_.threads, static_cast<int>(config_.sessions.max_sessions) + config_.rest_workers),
+            config_.connections) {
+  streams_ = std::make_unique<StreamGate>(http_.threads() - config_.rest_workers, config_.streams_per_session);
   install_handlers();
   register_rest_routes(http_, sessions_, *solves_);
-  register_session_routes(http_, sessions_);
+  register_session_routes(http_, sessions_, *streams_);
   register_static_routes(http_, config_.web_root);  // last: its pattern takes every non-/api GET
 }
 
@@ -109,8 +143,6 @@ App::~App() = default;
 
 void App::install_handlers() {
   // Every open event stream holds a worker for as long as it is open; leave room for REST calls.
-  const int threads = std::max<int>(config_.threads, static_cast<int>(config_.sessions.max_sessions) + 16);
-  http_.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   http_.set_payload_max_length(kMaxBodyBytes);
   // httplib's default adds SO_REUSEPORT, which lets a second `quadlab serve` bind the same port
   // and silently take half the connections; SO_REUSEADDR alone still allows a quick restart.

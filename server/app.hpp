@@ -5,20 +5,21 @@
 #include <memory>
 #include <string>
 
-// Eigen (through session_manager.hpp) before httplib.h: httplib pulls in <resolv.h>, whose
-// `_res` macro breaks Eigen headers included after it.
+#include "guarded_server.hpp"
 #include "session_manager.hpp"
-
-#include <httplib.h>
 
 namespace quadlab::server {
 
 class SolveGate;
+class StreamGate;
 
 struct AppConfig {
   std::string web_root = "web/dist";  // the built web app; a missing folder gives a hint, not a crash
   SessionConfig sessions;
   int threads = 64;          // workers; each open SSE stream holds one (raised to fit max_sessions)
+  int rest_workers = 16;     // workers no event stream may take: REST is answered while streams are open
+  int streams_per_session = 8;
+  ConnectionLimits connections;  // caps and deadlines of the connection layer (guarded_server.hpp)
   bool log_requests = true;  // one line per request on stderr: method, path, status, ms
   int max_solves = 0;        // concurrent POST /api/runs solves before 429; 0 = hardware threads
 };
@@ -30,8 +31,9 @@ class App {
   App(const App&) = delete;
   App& operator=(const App&) = delete;
 
-  httplib::Server& http() { return http_; }
+  GuardedServer& http() { return http_; }
   SessionManager& sessions() { return sessions_; }
+  StreamGate& streams() { return *streams_; }
   const AppConfig& config() const { return config_; }
 
  private:
@@ -40,7 +42,8 @@ class App {
   AppConfig config_;
   SessionManager sessions_;             // declared before http_: handlers use it until http_ is gone
   std::unique_ptr<SolveGate> solves_;
-  httplib::Server http_;
+  std::unique_ptr<StreamGate> streams_;
+  GuardedServer http_;
 };
 
 }  // namespace quadlab::server

@@ -3,14 +3,15 @@
 // errors in the one shape.
 #include <cstddef>
 
-#include <httplib.h>
+#include "httplib_include.hpp"
 #include <nlohmann/json.hpp>
 
 #include "api_error.hpp"
+#include "json_parse.hpp"
 
 namespace quadlab::server {
 
-inline constexpr std::size_t kMaxBodyBytes = 1 << 20;  // 1 MiB, enforced for chunked uploads too
+inline constexpr std::size_t kMaxBodyBytes = kMaxDocumentBytes;  // enforced for chunked uploads too
 
 // Parses the request body as JSON. Throws ApiError 413 (over kMaxBodyBytes), 415 (a body whose
 // Content-Type is not application/json) or 400 (not valid JSON). An empty body reads as {}.

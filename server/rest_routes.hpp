@@ -1,9 +1,9 @@
 #pragma once
 // The stateless REST routes: health, scenarios, whole runs, linearization, LQR, the OpenAPI document.
-#include "session_manager.hpp"  // Eigen before httplib.h (see app.hpp)
+#include "session_manager.hpp"
 #include "solve_gate.hpp"
 
-#include <httplib.h>
+#include "httplib_include.hpp"
 
 namespace quadlab::server {
 

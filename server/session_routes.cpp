@@ -76,7 +76,7 @@ httplib::Server::Handler route(F f) {
 
 }  // namespace
 
-void register_session_routes(httplib::Server& server, SessionManager& sessions) {
+void register_session_routes(httplib::Server& server, SessionManager& sessions, StreamGate& streams) {
   const auto session_at = [&sessions](const httplib::Request& req) {
     std::shared_ptr<Session> s = sessions.find(req.matches[1].str());
     if (!s) throw ApiError(404, "not_found", "no session \"" + req.matches[1].str() + "\"");
@@ -141,8 +141,8 @@ void register_session_routes(httplib::Server& server, SessionManager& sessions) 
               }));
 
   server.Get(route_regex("/api/sessions/{id}/events"),
-             route([session_at](const httplib::Request& req, httplib::Response& res) {
-               serve_events(res, session_at(req), last_event_id(req));
+             route([session_at, &streams](const httplib::Request& req, httplib::Response& res) {
+               serve_events(res, session_at(req), last_event_id(req), streams);
              }));
 }
 

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <string>
 
+#include "api_error.hpp"
 #include "session_json.hpp"
 
 namespace quadlab::server {
@@ -34,11 +35,15 @@ void append_event(std::string& out, const char* event, const std::string& data, 
 
 class EventStream {
  public:
-  EventStream(std::shared_ptr<Session> session, std::optional<std::uint64_t> last_event_id)
-      : session_(std::move(session)), cursor_(session_->open_cursor(last_event_id)) {
+  // Takes over the place `gate` gave this stream.
+  EventStream(std::shared_ptr<Session> session, std::optional<std::uint64_t> last_event_id, StreamGate& gate)
+      : session_(std::move(session)), gate_(gate), cursor_(session_->open_cursor(last_event_id)) {
     session_->stream_opened();
   }
-  ~EventStream() { session_->stream_closed(); }
+  ~EventStream() {
+    session_->stream_closed();
+    gate_.leave();
+  }
   EventStream(const EventStream&) = delete;
   EventStream& operator=(const EventStream&) = delete;
 
@@ -78,6 +83,7 @@ class EventStream {
 
  private:
   std::shared_ptr<Session> session_;
+  StreamGate& gate_;
   StreamCursor cursor_;
   bool first_ = true;
   SessionClock::time_point next_frame_ = SessionClock::now();
@@ -87,10 +93,31 @@ class EventStream {
 
 }  // namespace
 
-void serve_events(httplib::Response& res, std::shared_ptr<Session> session, std::optional<std::uint64_t> last_event_id) {
+bool StreamGate::enter(const Session& session) {
+  if (session.streams() >= max_per_session_) return false;
+  int n = open_.load();
+  while (n < max_total_)
+    if (open_.compare_exchange_weak(n, n + 1)) return true;
+  return false;
+}
+
+void serve_events(httplib::Response& res, std::shared_ptr<Session> session, std::optional<std::uint64_t> last_event_id,
+                  StreamGate& gate) {
+  if (!gate.enter(*session)) {
+    res.set_header("Retry-After", "5");
+    throw ApiError(503, "stream_limit",
+                   "at most " + std::to_string(gate.max_per_session()) + " streams per session and " +
+                       std::to_string(gate.max_total()) + " in all are open at once; close one or retry");
+  }
   // The provider (and with it the stream and its count) lives as long as the response does, so a
   // client that vanishes frees its stream however the connection ends.
-  auto stream = std::make_shared<EventStream>(std::move(session), last_event_id);
+  std::shared_ptr<EventStream> stream;
+  try {
+    stream = std::make_shared<EventStream>(std::move(session), last_event_id, gate);
+  } catch (...) {
+    gate.leave();
+    throw;
+  }
   res.set_header("Cache-Control", "no-cache");
   res.set_header("X-Accel-Buffering", "no");
   res.set_chunked_content_provider("text/event-stream",

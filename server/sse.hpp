@@ -1,20 +1,40 @@
 #pragma once
 // GET /api/sessions/{id}/events: a session's text/event-stream (docs/API.md, "Live sessions").
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
 
-// session.hpp (Eigen) before httplib.h: see session_routes.hpp.
+#include "httplib_include.hpp"
 #include "session.hpp"
-
-#include <httplib.h>
 
 namespace quadlab::server {
 
 inline constexpr int kMaxFramesPerSecond = 60;
 
+// Caps on open event streams. Each holds a worker thread while open, so the total stays below the
+// worker count and REST calls are always answered (docs/API.md, "Limits").
+class StreamGate {
+ public:
+  StreamGate(int max_total, int max_per_session) : max_total_(max_total), max_per_session_(max_per_session) {}
+  int max_total() const { return max_total_; }
+  int max_per_session() const { return max_per_session_; }
+  int open() const { return open_.load(); }
+
+  // Takes one place for a stream of `session`; false when a cap is reached.
+  bool enter(const Session& session);
+  void leave() { open_.fetch_sub(1); }
+
+ private:
+  const int max_total_;
+  const int max_per_session_;
+  std::atomic<int> open_{0};
+};
+
 // Makes `res` stream `session`'s events, resuming after the frame id `last_event_id` when given.
-// The stream holds the session alive and counts as one of its open streams until it ends.
-void serve_events(httplib::Response& res, std::shared_ptr<Session> session, std::optional<std::uint64_t> last_event_id);
+// The stream holds the session alive and counts as one of its open streams until it ends. Throws
+// ApiError 503 stream_limit (with Retry-After) when `gate` has no place.
+void serve_events(httplib::Response& res, std::shared_ptr<Session> session, std::optional<std::uint64_t> last_event_id,
+                  StreamGate& gate);
 
 }  // namespace quadlab::server

@@ -6,7 +6,7 @@
 #include <string>
 #include <string_view>
 
-#include <httplib.h>
+#include "httplib_include.hpp"
 
 namespace quadlab::server {
 
