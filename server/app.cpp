@@ -135,7 +135,7 @@ App::App(AppConfig config)
   streams_ = std::make_unique<StreamGate>(http_.threads() - config_.rest_workers, config_.streams_per_session);
   install_handlers();
   register_rest_routes(http_, sessions_, *solves_);
-  register_session_routes(http_, sessions_, *streams_);
+  register_session_routes(http_, sessions_, *solves_, *streams_);
   register_static_routes(http_, config_.web_root);  // last: its pattern takes every non-/api GET
 }
 

@@ -34,6 +34,7 @@ class App {
   GuardedServer& http() { return http_; }
   SessionManager& sessions() { return sessions_; }
   StreamGate& streams() { return *streams_; }
+  SolveGate& solves() { return *solves_; }
   const AppConfig& config() const { return config_; }
 
  private:

@@ -32,8 +32,7 @@ void post_runs(const httplib::Request& req, httplib::Response& res, SolveGate& s
   const SolveGate::Slot slot(solves);
   if (!slot.ok()) {
     res.set_header("Retry-After", "1");
-    throw ApiError(429, "too_many_requests",
-                   "already " + std::to_string(solves.limit()) + " runs solving; retry shortly");
+    throw ApiError(429, "too_many_requests", solves.busy_message());
   }
   const RunResult result = run(spec);
   if (csv)

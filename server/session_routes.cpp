@@ -12,6 +12,7 @@
 #include "json_fields.hpp"
 #include "route_table.hpp"
 #include "session.hpp"
+#include "solve_gate.hpp"
 #include "spec_codec.hpp"
 #include "sse.hpp"
 
@@ -76,7 +77,7 @@ httplib::Server::Handler route(F f) {
 
 }  // namespace
 
-void register_session_routes(httplib::Server& server, SessionManager& sessions, StreamGate& streams) {
+void register_session_routes(httplib::Server& server, SessionManager& sessions, SolveGate& solves, StreamGate& streams) {
   const auto session_at = [&sessions](const httplib::Request& req) {
     std::shared_ptr<Session> s = sessions.find(req.matches[1].str());
     if (!s) throw ApiError(404, "not_found", "no session \"" + req.matches[1].str() + "\"");
@@ -84,7 +85,7 @@ void register_session_routes(httplib::Server& server, SessionManager& sessions, 
     return s;
   };
 
-  server.Post("/api/sessions", route([&sessions](const httplib::Request& req, httplib::Response& res) {
+  server.Post("/api/sessions", route([&sessions, &solves](const httplib::Request& req, httplib::Response& res) {
     const json body = read_json_body(req);
     f::expect_object(body, "", {"spec", "speed"});
     const json spec_json = body.value("spec", json::object());
@@ -92,6 +93,11 @@ void register_session_routes(httplib::Server& server, SessionManager& sessions, 
     const Spec spec = merged_or_throw([&] { return spec_from_json(spec_json); });
     const double speed = body.contains("speed") ? read_speed(body["speed"]) : 1.0;
     std::shared_ptr<Session> s;
+    const SolveGate::Slot slot(solves);  // the first plan is solved here, on the request's worker
+    if (!slot.ok()) {
+      res.set_header("Retry-After", "1");
+      throw ApiError(429, "too_many_requests", solves.busy_message());
+    }
     try {
       s = sessions.create(spec, speed);
     } catch (const ApiError& e) {

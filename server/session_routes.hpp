@@ -5,8 +5,9 @@
 
 namespace quadlab::server {
 
+class SolveGate;
 class StreamGate;
 
-void register_session_routes(httplib::Server& server, SessionManager& sessions, StreamGate& streams);
+void register_session_routes(httplib::Server& server, SessionManager& sessions, SolveGate& solves, StreamGate& streams);
 
 }  // namespace quadlab::server

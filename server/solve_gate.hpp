@@ -1,7 +1,9 @@
 #pragma once
-// A cap on concurrent whole-run solves: past it POST /api/runs answers 429 at once instead of
-// queueing work behind the CPU (docs/API.md, too_many_requests).
+// A cap on concurrent solves on request threads (POST /api/runs, and the first plan of POST
+// /api/sessions): past it they answer 429 at once instead of queueing work behind the CPU
+// (docs/API.md, too_many_requests).
 #include <atomic>
+#include <string>
 
 namespace quadlab::server {
 
@@ -26,6 +28,11 @@ class SolveGate {
   };
 
   int limit() const { return limit_; }
+
+  // The 429 for a request that found no slot (Retry-After: 1 is the caller's to set).
+  std::string busy_message() const {
+    return "already " + std::to_string(limit_) + " solves running (one per core); retry shortly";
+  }
 
  private:
   bool enter() {

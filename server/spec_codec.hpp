@@ -37,10 +37,13 @@ void validate_model(const ModelParams& model, const std::string& path = "model")
 
 inline constexpr int kMaxHorizon = 100000;
 // iLQR work cap, in steps × iterations: horizon × max_iterations above this is a 422 on
-// controller.max_iterations, so no request holds a worker for long. Measured on the 2-core dev
-// machine: an iteration costs ~0.4 ms per 1000 steps when its first step is accepted and ~2.2 ms
-// when the line search backtracks all the way, so the cap bounds a solve at roughly 2–9 s. The
-// study's tasks (1000 steps × 100 iterations) use 2.5% of it.
+// controller.max_iterations, so no request holds a core for long. The worst accepted request, a
+// box-DDP flip of 100000 steps × 40 iterations in [0, 10], takes 1.95 s of CPU (user time, 2-core
+// dev machine); with kMaxScheduleSegments, LQR and TV-LQR over 100000 steps take 0.25 and 0.43 s.
+// The study's tasks (1000 steps × 100 iterations) use 2.5% of it.
 inline constexpr long long kIlqrWorkBudget = 4'000'000;
+// Each step looks its segment up in the schedule, so a long one multiplies every pass over the
+// horizon; the study's schedules have three.
+inline constexpr std::size_t kMaxScheduleSegments = 100;
 
 }  // namespace quadlab::server

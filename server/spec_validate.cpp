@@ -68,6 +68,8 @@ void validate_limits(const ControllerSpec& c, const std::string& path) {
 void validate_controller(const ControllerSpec& c, int horizon, const std::string& path) {
   require_each(c.Q, member(path, "Q"), non_negative, "must be ≥ 0 (Q is positive semi-definite)");
   require_each(c.R, member(path, "R"), positive, "must be > 0 (R is positive definite)");
+  require(c.schedule.size() <= kMaxScheduleSegments, member(path, "schedule"),
+          "must have at most " + std::to_string(kMaxScheduleSegments) + " segments");
   for (std::size_t i = 0; i < c.schedule.size(); ++i)
     validate_segment(c.schedule[i], horizon, element(member(path, "schedule"), i));
   validate_limits(c, path);
