@@ -15,7 +15,14 @@ option(QUADLAB_BUILD_BENCH "Build the Google Benchmark suites" ON)
 # Off by default: it measured no faster here and makes Eigen-heavy files compile ~1.8× slower.
 option(QUADLAB_NATIVE "Tune for this CPU (-march=native)" OFF)
 
+# scripts/test.sh --sanitize address,undefined | thread: instrumented builds of the C++ suites.
+set(QUADLAB_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), e.g. address,undefined or thread")
+
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(QUADLAB_SANITIZE)
+  add_compile_options(-fsanitize=${QUADLAB_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  add_link_options(-fsanitize=${QUADLAB_SANITIZE})
+endif()
 if(QUADLAB_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -1,8 +1,33 @@
 #!/usr/bin/env bash
 # Every test: set up, build, then the C++ suites (core, API) under ctest and the browser tests in
 # headless Chromium against the real server.
+#   scripts/test.sh                              everything (what CI runs)
+#   scripts/test.sh --sanitize address,undefined  the C++ suites under ASan + UBSan (build-asan/)
+#   scripts/test.sh --sanitize thread             the session and API suites under TSan (build-tsan/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+if [ "${1:-}" = "--sanitize" ]; then
+  sanitizers="${2:?--sanitize needs address,undefined or thread}"
+  # TSan: the suites with threads (sessions and the HTTP layer are all in the API suite).
+  case "$sanitizers" in thread) dir=build-tsan; targets=(--target quadlab_api_tests);;
+                        *) dir=build-asan; targets=();; esac
+  scripts/setup.sh --no-web
+  # Debug-level optimisation keeps the instrumented builds quick to compile on 2 cores.
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+        -DQUADLAB_SANITIZE="$sanitizers" -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF >/dev/null
+  cmake --build "$dir" -j"$(nproc)" "${targets[@]}"
+  # halt_on_error: a report fails the test that caused it.
+  export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+  export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
+  if [ "$sanitizers" = thread ]; then
+    "$dir"/tests/api/quadlab_api_tests --gtest_brief=1
+  else
+    (cd "$dir" && ctest --output-on-failure -j2)
+  fi
+  exit 0
+fi
+
 scripts/setup.sh
 scripts/build.sh -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF
 (cd build && ctest --output-on-failure -j2)
