@@ -1,7 +1,7 @@
-// GET /api/openapi.json stays true: it documents exactly the route table, every $ref resolves,
-// and every documented route answers (none falls through to "no route" or 405).
+// GET /api/openapi.json hangs together: every $ref resolves, and every documented route answers
+// (none falls through to "no route" or 405). Whether the document describes what the server really
+// sends is checked against real responses with a JSON-Schema validator: tests/e2e/openapi.test.mjs.
 #include <functional>
-#include <set>
 
 #include "route_table.hpp"
 #include "server_fixture.hpp"
@@ -16,31 +16,6 @@ json fetch_document(httplib::Client& cli) {
   EXPECT_TRUE(res);
   EXPECT_EQ(res->status, 200);
   return body_json(res);
-}
-
-std::string lower(std::string_view s) {
-  std::string out(s);
-  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return out;
-}
-
-TEST_F(ServerTest, OpenApiDocumentsExactlyTheRouteTable) {
-  const json doc = fetch_document(cli_);
-  EXPECT_EQ(doc["openapi"].get<std::string>().substr(0, 2), "3.");
-  std::set<std::string> documented, table;
-  for (const auto& [path, ops] : doc["paths"].items())
-    for (const auto& [method, op] : ops.items()) {
-      documented.insert(method + " " + path);
-      EXPECT_TRUE(op.contains("responses")) << method << " " << path;
-    }
-  for (const server::Route& r : server::api_routes()) table.insert(lower(r.method) + " " + std::string(r.path));
-  EXPECT_EQ(documented, table);
-  // The contract's routes, docs/API.md "Endpoints" and "Live sessions".
-  for (const char* route : {"get /api/health", "get /api/scenarios", "get /api/scenarios/{name}", "post /api/runs",
-                            "post /api/linearize", "post /api/lqr", "get /api/openapi.json", "post /api/sessions",
-                            "get /api/sessions/{id}", "patch /api/sessions/{id}", "delete /api/sessions/{id}",
-                            "post /api/sessions/{id}/commands", "get /api/sessions/{id}/events"})
-    EXPECT_TRUE(table.count(route)) << route;
 }
 
 TEST_F(ServerTest, OpenApiRefsResolve) {
