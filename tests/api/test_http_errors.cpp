@@ -1,6 +1,7 @@
 // The error shape for what is not a validation error: unknown routes, wrong methods, bodies that
 // are too large (chunked too), not JSON, or not valid JSON. The server stays up after each.
 #include <future>
+#include <iostream>
 
 #include "raw_http.hpp"
 #include "route_table.hpp"
@@ -107,11 +108,17 @@ TEST_F(ServerTest, BodyOverOneMebibyteIs413OnEveryBodyRoute) {
   expect_healthy(cli_);
 }
 
+// At the socket, since httplib's client never reads a body after a HEAD.
 TEST_F(ServerTest, HeadOfAnApiGetHasNoBody) {
-  const auto res = cli_.Head("/api/health");
-  ASSERT_TRUE(res);
-  EXPECT_EQ(res->status, 200);
-  EXPECT_TRUE(res->body.empty());
+  const RawResponse get = raw_get(server_.port(), "/api/health");
+  const RawResponse head = raw_head(server_.port(), "/api/health");
+  ASSERT_EQ(get.status, 200);
+  ASSERT_FALSE(get.body.empty());
+  EXPECT_EQ(head.status, 200);
+  EXPECT_TRUE(head.closed) << "Connection: close was asked for";
+  EXPECT_EQ(head.body, "") << "bytes after the head of a HEAD response";
+  EXPECT_EQ(raw_header(head, "Content-Type"), "application/json");
+  EXPECT_EQ(raw_header(head, "Content-Length"), std::to_string(get.body.size()));
 }
 
 // cpp-httplib 0.11.4 does not apply set_payload_max_length to chunked bodies; bounded() does.
@@ -161,8 +168,13 @@ TEST_F(ServerTest, ChunkedBodiesOnUnboundedRoutesAre411) {
   }
 }
 
-// Each waits out the server's read timeout at worst, so they go at once.
-TEST_F(ServerTest, GarbageRequestsGetAnAnswerOrAClose) {
+// Garbage gets a 4xx status line promptly, or a prompt close with nothing sent: a server that hung
+// on it would run into the client's read timeout, far longer than the bound. (After a 4xx the
+// connection may stay open for keep-alive; the bound is on the answer, not on the close.) They go
+// at once, so the bound is for each of them, not their sum.
+TEST_F(ServerTest, GarbageRequestsGetA4xxOrAPromptClose) {
+  constexpr int kClientTimeoutS = 30;
+  constexpr auto kPrompt = std::chrono::milliseconds(8000);  // httplib's 5 s read timeout, plus slack
   const std::vector<std::string> requests = {
       "\r\n\r\n", "GET\r\n\r\n", "NOT A REQUEST\r\n\r\n", "GET / HTTP/9.9\r\n\r\n",
       "POST /api/runs HTTP/1.1\r\nContent-Length: -5\r\n\r\n",
@@ -170,10 +182,21 @@ TEST_F(ServerTest, GarbageRequestsGetAnAnswerOrAClose) {
       "POST /api/runs HTTP/1.1\r\nTransfer-Encoding: chunked\r\n\r\nzz\r\n"};
   std::vector<std::future<RawResponse>> answers;
   for (const std::string& request : requests)
-    answers.push_back(std::async(std::launch::async, [&, request] { return raw_request(server_.port(), request); }));
+    answers.push_back(std::async(std::launch::async, [&, request] { return raw_request(server_.port(), request, kClientTimeoutS); }));
   for (std::size_t i = 0; i < requests.size(); ++i) {
-    const int status = answers[i].get().status;
-    EXPECT_TRUE(status == 0 || status >= 400) << requests[i] << " → " << status;
+    const RawResponse res = answers[i].get();
+    const std::string what = testing::PrintToString(requests[i]);
+    std::cout << what << " → " << res.status << " after " << res.first_byte.count() << " ms, "
+              << (res.closed ? "closed" : "timed out") << " after " << res.elapsed.count() << " ms\n";
+    if (res.status != 0) {
+      EXPECT_GE(res.status, 400) << what;
+      EXPECT_LT(res.status, 500) << what;
+      EXPECT_LT(res.first_byte, kPrompt) << what << ": the answer came late";
+    } else {
+      EXPECT_TRUE(res.head.empty()) << what << " got bytes that are not a status line: " << res.head;
+      EXPECT_TRUE(res.closed) << what << ": no answer and no close within " << kClientTimeoutS << " s";
+      EXPECT_LT(res.elapsed, kPrompt) << what << ": the close came late";
+    }
   }
   expect_healthy(cli_);
 }

@@ -29,11 +29,17 @@ TEST_F(ServerTest, FilesGetTheirMimeTypes) {
   }
 }
 
+// At the socket: httplib's client never reads a body after a HEAD, so it could not see one.
 TEST_F(ServerTest, HeadAnswersWithoutABody) {
-  const auto res = cli_.Head("/app.js");
-  ASSERT_TRUE(res);
-  EXPECT_EQ(res->status, 200);
-  EXPECT_TRUE(res->body.empty());
+  const RawResponse get = raw_get(server_.port(), "/app.js");
+  const RawResponse head = raw_head(server_.port(), "/app.js");
+  ASSERT_EQ(get.body, "console.log('quadlab');");
+  EXPECT_EQ(head.status, 200);
+  EXPECT_TRUE(head.closed) << "Connection: close was asked for";
+  EXPECT_EQ(head.body, "") << "bytes after the head of a HEAD response";
+  // The head is the GET's head: same type, and the length the GET's body would have.
+  EXPECT_EQ(raw_header(head, "Content-Type"), raw_header(get, "Content-Type"));
+  EXPECT_EQ(raw_header(head, "Content-Length"), std::to_string(get.body.size()));
 }
 
 TEST_F(ServerTest, MissingFilesAndFoldersWithoutIndexAre404) {
