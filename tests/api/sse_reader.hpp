@@ -57,6 +57,18 @@ class SseReader {
 
   int status() const { return status_.load(); }
 
+  // Waits until the server ends the response; true when it did so cleanly (the chunked body's
+  // last chunk, httplib::Error::Success) before the timeout and without stop() being called.
+  bool wait_until_ended(std::chrono::milliseconds timeout) {
+    std::unique_lock lock(mutex_);
+    return changed_.wait_for(lock, timeout, [&] { return ended_; }) && !stopped_by_us_ &&
+           end_error_ == httplib::Error::Success;
+  }
+  bool ended() const {
+    std::lock_guard lock(mutex_);
+    return ended_;
+  }
+
   // Drops the connection (the receiver refuses the next chunk, and the socket is shut).
   void stop() {
     stopping_ = true;
@@ -77,8 +89,9 @@ class SseReader {
           feed(std::string(data, n));
           return !stopping_.load();
         });
-    (void)result;
     std::lock_guard lock(mutex_);
+    end_error_ = result.error();
+    stopped_by_us_ = stopping_.load();
     ended_ = true;
     changed_.notify_all();
   }
@@ -125,6 +138,8 @@ class SseReader {
   std::condition_variable changed_;
   Events events_;
   bool ended_ = false;
+  bool stopped_by_us_ = false;
+  httplib::Error end_error_ = httplib::Error::Unknown;
   std::thread thread_;
 };
 

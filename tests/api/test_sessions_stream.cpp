@@ -1,4 +1,4 @@
-// The live-session event stream: frame rate and completeness, plan and status events, a PATCH
+// The live-session event stream: completeness of the frames, plan and status events, a PATCH
 // changing the gains, a push showing in the frames, disconnects, and Last-Event-ID resume.
 #include <gtest/gtest.h>
 
@@ -31,12 +31,17 @@ std::vector<json> steps_of(const SseReader::Events& events) {
   return steps;
 }
 
-TEST_F(SessionStreamTest, FramesCarryEveryStepAtMost60PerSecond) {
+// What the server counts, not what a client's clock sees (the frame rate and the realtime factor
+// are figures of tests/load/load.py): every simulated step exactly once, in order, dt apart in
+// simulated time, and the status event's own step and time agreeing with the frames.
+TEST_F(SessionStreamTest, FramesCarryEveryStepOnceInOrder) {
   const std::string id = start();
   SseReader stream(server_, events_path(id));
-  ASSERT_TRUE(stream.wait_for([](const SseReader::Events& evs) { return count(evs, "frame") > 0; }));
-  const auto t0 = stream.events().back().at;
-  std::this_thread::sleep_for(1500ms);
+  ASSERT_TRUE(stream.wait_for([](const SseReader::Events& evs) {
+    int steps = 0;
+    for (const SseEvent& e : of(evs, "frame")) steps += static_cast<int>(e.json()["steps"].size());
+    return steps >= 150 && count(evs, "status") >= 2;
+  }, 15000ms));
   const SseReader::Events events = stream.events();
   stream.stop();
 
@@ -46,32 +51,34 @@ TEST_F(SessionStreamTest, FramesCarryEveryStepAtMost60PerSecond) {
   EXPECT_EQ(events[1].event, "status");
   EXPECT_EQ(events[1].json()["status"], "running");
 
-  // Count over the one second that starts at the first frame after t0.
-  int frames = 0, steps = 0;
-  for (const SseEvent& e : of(events, "frame")) {
-    if (e.at <= t0 || e.at > t0 + 1000ms) continue;
-    ++frames;
-    steps += static_cast<int>(e.json()["steps"].size());
-    EXPECT_EQ(e.json()["dropped"], 0);
-  }
-  EXPECT_NEAR(steps, 100, 30) << "dt = 0.01 s at speed 1";  // generous: a loaded 2-core machine
-  EXPECT_LE(frames, 62);
-  EXPECT_GE(frames, 15);
-
-  // Every step exactly once, in order; ids are the last step of their frame.
+  // Every step exactly once, in order; ids are the last step of their frame; no frame is empty.
   const std::vector<json> all = steps_of(events);
   for (std::size_t i = 1; i < all.size(); ++i) ASSERT_EQ(all[i]["n"].get<int>(), all[i - 1]["n"].get<int>() + 1);
-  for (const SseEvent& e : of(events, "frame")) EXPECT_EQ(e.id, std::to_string(e.json()["steps"].back()["n"].get<int>()));
+  for (const SseEvent& e : of(events, "frame")) {
+    const json frame = e.json();
+    ASSERT_FALSE(frame["steps"].empty());
+    EXPECT_EQ(e.id, std::to_string(frame["steps"].back()["n"].get<int>()));
+    EXPECT_EQ(frame["dropped"], 0);
+  }
+  // 100 steps per simulated second: t = n·dt, dt = 0.01 s.
+  for (const json& s : all) ASSERT_NEAR(s["t"].get<double>(), 0.01 * s["n"].get<int>(), 1e-9) << s["n"];
   const json& s = all.back();
   EXPECT_EQ(s["z"].size(), 6u);
   EXPECT_EQ(s["u"].size(), 2u);
   EXPECT_EQ(s["z_des"].size(), 6u);
-  EXPECT_NEAR(s["t"].get<double>(), 0.01 * s["n"].get<int>(), 1e-9);
 
-  // Status at least once a second, with a realtime factor near 1 once a window has passed.
-  const auto statuses = of(events, "status");
-  EXPECT_GE(statuses.size(), 2u);
-  EXPECT_NEAR(statuses.back().json()["realtime_factor"].get<double>(), 1.0, 0.3);
+  // A status names the step the sim is at: never behind a frame already sent before it, and its
+  // time is that step's. The realtime factor is reported as a number.
+  int sent = -1;
+  for (const SseEvent& e : events) {
+    const json d = e.json();
+    if (e.event == "frame") sent = d["steps"].back()["n"].get<int>();
+    if (e.event != "status") continue;
+    EXPECT_GE(d["step"].get<int>(), sent + 1) << e.data;
+    EXPECT_NEAR(d["t"].get<double>(), 0.01 * d["step"].get<int>(), 1e-9) << e.data;
+    EXPECT_TRUE(d["realtime_factor"].is_number()) << e.data;
+    EXPECT_EQ(d["speed"], 1.0);
+  }
 }
 
 TEST_F(SessionStreamTest, PatchOfQChangesTheGains) {
@@ -169,12 +176,12 @@ TEST_F(SessionStreamTest, DeleteEndsTheStream) {
   const std::string id = start();
   SseReader stream(server_, events_path(id));
   ASSERT_TRUE(stream.wait_for([](const SseReader::Events& evs) { return count(evs, "frame") > 0; }));
+  ASSERT_FALSE(stream.ended());
   ASSERT_EQ(cli_.Delete(session_path(id).c_str())->status, 204);
-  // The response ends by itself; no more frames arrive.
-  std::this_thread::sleep_for(300ms);
-  const int frames = count(stream.events(), "frame");
-  std::this_thread::sleep_for(300ms);
-  EXPECT_EQ(count(stream.events(), "frame"), frames);
+  // The server ends the response by itself, with the chunked body's last chunk; the reader's own
+  // read timeout (10 s) is longer than this wait, and heartbeats keep an open stream from timing out.
+  EXPECT_TRUE(stream.wait_until_ended(5000ms));
+  expect_error(cli_.Get(session_path(id).c_str()), 404, "not_found", nullptr);
 }
 
 TEST_F(SessionStreamTest, LastEventIdResumesWithoutDuplicates) {
