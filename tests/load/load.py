@@ -7,7 +7,7 @@ Starts `quadlab serve` on a free loopback port, then measures, each phase bounde
   2. CPU of the server process with 32 live sessions, first unwatched, then each streaming its
      events to a client (frames ≤ 60/s), and the frame and step rates the clients receive;
   3. the delay from a PATCH to the next `plan` event carrying its revision, for hover (LQR) and
-     flip (iLQR, warm-started);
+     flip (iLQR, warm-started), and how many solves a burst of 20 PATCHes started;
 and stops the server. The clients share the machine with the server, so on a small machine the
 figures are a floor, not a ceiling.
 
@@ -119,8 +119,10 @@ def drive_runs(port, spec, clients, seconds):
     for t in threads:
         t.join()
     wall = time.time() - t0
+    answered = len(latencies) + sum(v for k, v in errors.items() if k.isdigit())
+    # Every request the server answered counts, 429s included; ok_per_s is the 200s alone.
     return {"clients": clients, "ok": len(latencies), "errors": errors,
-            "requests_per_s": round(len(latencies) / wall, 1),
+            "requests_per_s": round(answered / wall, 1), "ok_per_s": round(len(latencies) / wall, 1),
             "p50_ms": round(percentile(latencies, 50), 2), "p99_ms": round(percentile(latencies, 99), 2)}
 
 
@@ -219,6 +221,11 @@ def sessions_cpu(port, pid, count, seconds):
     after = [s.counts() for s in streams]
     for s in streams:
         s.stopping = True
+    factors = []
+    for sid in ids:
+        status, data = request(conn, "GET", f"/api/sessions/{sid}")
+        if status == 200:
+            factors.append(json.loads(data)["realtime_factor"])
     frames = [(a[0] - b[0]) / wall for a, b in zip(after, base)]
     steps = [(a[1] - b[1]) / wall for a, b in zip(after, base)]
     dropped = sum(a[2] - b[2] for a, b in zip(after, base))
@@ -229,7 +236,8 @@ def sessions_cpu(port, pid, count, seconds):
             "frames_per_s_per_stream": {"min": round(min(frames), 1), "mean": round(statistics.mean(frames), 1),
                                         "max": round(max(frames), 1)},
             "steps_per_s_per_stream": {"min": round(min(steps), 1), "mean": round(statistics.mean(steps), 1)},
-            "dropped_steps": dropped}
+            "dropped_steps": dropped,
+            "realtime_factor": {"min": round(min(factors), 3), "mean": round(statistics.mean(factors), 3)} if factors else None}
 
 
 def patch_to_plan(port, scenario, patches, patch_body):
@@ -278,6 +286,7 @@ def main():
         report["runs_flip_32_clients"] = drive_runs(port, flip, args.clients, args.seconds)
         report["health_32_clients"] = drive_get(port, args.clients, args.seconds)
         report["live_sessions"] = sessions_cpu(port, proc.pid, args.sessions, args.seconds)
+        report["patch_burst_flip"] = patch_burst(port)
         report["patch_to_plan_hover"] = patch_to_plan(
             port, "hover", 20, lambda i: {"controller": {"Q": [100 + 10 * i, 10, 100, 10, 10, 1]}})
         report["patch_to_plan_flip"] = patch_to_plan(
@@ -291,15 +300,41 @@ def main():
             f.write(text + "\n")
 
 
+def patch_burst(port, patches=20):
+    """A slider drag: `patches` PATCHes of a flip session back to back, then the server's solve
+    counters once the newest plan is in. How many solves coalesced is a property of the timing, so
+    it is a figure here rather than an assertion in the API tests."""
+    conn = http.client.HTTPConnection(HOST, port, timeout=30)
+    sid = create_session(conn, {"scenario": "flip"})
+    t0 = time.perf_counter()
+    for i in range(1, patches + 1):
+        status, data = request(conn, "PATCH", f"/api/sessions/{sid}", {"spec": {"controller": {"R": [1 + 0.01 * i, 1]}}})
+        if status != 200:
+            raise SystemExit(f"PATCH: {status} {data[:200]}")
+    burst_ms = (time.perf_counter() - t0) * 1000
+    view = {}
+    deadline = time.time() + 20
+    while time.time() < deadline:
+        view = json.loads(request(conn, "GET", f"/api/sessions/{sid}")[1])
+        if view["plan_revision"] == patches:
+            break
+        time.sleep(0.05)
+    newest_ms = (time.perf_counter() - t0) * 1000
+    request(conn, "DELETE", f"/api/sessions/{sid}")
+    conn.close()
+    return {"patches": patches, "burst_ms": round(burst_ms, 1), "newest_plan_after_ms": round(newest_ms, 1),
+            "solves": view.get("solves")}
+
+
 def drive_get(port, clients, seconds):
     """Requests/s of the cheapest route (GET /api/health): the HTTP layer's own ceiling."""
-    count, errors, lock = [0], [0], threading.Lock()
+    count, errors, answered, lock = [0], [0], [0], threading.Lock()
     latencies = []
     stop_at = time.time() + seconds
 
     def client():
         conn = http.client.HTTPConnection(HOST, port, timeout=30)
-        n, bad, mine = 0, 0, []
+        n, bad, mine, got = 0, 0, [], 0
         while time.time() < stop_at:
             t0 = time.perf_counter()
             try:
@@ -309,6 +344,7 @@ def drive_get(port, clients, seconds):
                 conn.close()
                 conn = http.client.HTTPConnection(HOST, port, timeout=30)
                 continue
+            got += 1
             if status == 200:
                 n += 1
                 mine.append((time.perf_counter() - t0) * 1000)
@@ -318,6 +354,7 @@ def drive_get(port, clients, seconds):
         with lock:
             count[0] += n
             errors[0] += bad
+            answered[0] += got
             latencies.extend(mine)
 
     t0 = time.time()
@@ -327,7 +364,8 @@ def drive_get(port, clients, seconds):
     for t in threads:
         t.join()
     wall = time.time() - t0
-    return {"clients": clients, "ok": count[0], "errors": errors[0], "requests_per_s": round(count[0] / wall, 1),
+    return {"clients": clients, "ok": count[0], "errors": errors[0], "answered": answered[0],
+            "requests_per_s": round(answered[0] / wall, 1), "ok_per_s": round(count[0] / wall, 1),
             "p50_ms": round(percentile(latencies, 50), 2), "p99_ms": round(percentile(latencies, 99), 2)}
 
 
