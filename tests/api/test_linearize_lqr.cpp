@@ -1,8 +1,9 @@
 // POST /api/linearize and POST /api/lqr against oracles: finite differences of the model's step,
-// and the DARE residual and gain formula evaluated on the returned P.
+// and the plain Riccati recursion iterated to its fixed point in the test.
 #include <cmath>
 
-#include "quadlab/lqr.hpp"
+#include <Eigen/Eigenvalues>
+
 #include "quadlab/model.hpp"
 #include "server_fixture.hpp"
 
@@ -73,35 +74,52 @@ TEST_F(ServerTest, LinearizeDefaultsToHoverAtTheOrigin) {
   EXPECT_LT((matrix_of<6, 2>(r["B"]) - fd.B).cwiseAbs().maxCoeff(), 1e-7);
 }
 
-TEST_F(ServerTest, LqrSolvesTheDare) {
+// The oracle for P: the plain Riccati recursion P ← Q + AᵀPA − AᵀPB(R + BᵀPB)⁻¹BᵀPA from P = Q,
+// iterated to convergence, on A and B from finite differences of the model's step. It shares no
+// code with the server's DARE solver.
+Mat6 riccati_fixed_point(const Mat6& A, const Mat62& B, const Mat6& Q, const Mat2& R) {
+  Mat6 P = Q;
+  for (int i = 0; i < 1000000; ++i) {
+    const Mat26 BtPA = B.transpose() * P * A;
+    const Mat6 next = Q + A.transpose() * P * A - BtPA.transpose() * (R + B.transpose() * P * B).inverse() * BtPA;
+    const double change = (next - P).cwiseAbs().maxCoeff();
+    P = 0.5 * (next + next.transpose());
+    if (change < 1e-13 * P.cwiseAbs().maxCoeff()) return P;
+  }
+  ADD_FAILURE() << "the Riccati recursion did not converge";
+  return P;
+}
+
+TEST_F(ServerTest, LqrMatchesTheRiccatiRecursion) {
   const json body = {{"Q", {50, 5, 80, 5, 20, 1}}, {"R", {0.5, 2}}, {"model", {{"integrator", "rk4"}}}};
   const json r = post_ok(cli_, "/api/lqr", body);
   EXPECT_EQ(r["status"], "converged");
   EXPECT_GE(r["iterations"].get<int>(), 1);
-  const json lin = post_ok(cli_, "/api/linearize", {{"model", body["model"]}});
-  const Mat6 A = matrix_of<6, 6>(lin["A"]);
-  const Mat62 B = matrix_of<6, 2>(lin["B"]);
+  ModelParams params;
+  params.integrator = Integrator::rk4;
+  const PlanarQuadrotor model(params);
+  const Jacobians J = finite_differences(model, Vec6::Zero(), model.hover());
   Vec6 q;
   q << 50, 5, 80, 5, 20, 1;
   const Mat6 Q = q.asDiagonal();
   const Mat2 R = Vec2(0.5, 2).asDiagonal();
+  const Mat6 P_oracle = riccati_fixed_point(J.A, J.B, Q, R);
+  const Mat26 K_oracle = -(R + J.B.transpose() * P_oracle * J.B).inverse() * J.B.transpose() * P_oracle * J.A;
+
   const Mat6 P = matrix_of<6, 6>(r["P"]);
   const Mat26 K = matrix_of<2, 6>(r["K"]);
-  // P solves the DARE, is symmetric positive definite, and K is its gain −(BᵀPB + R)⁻¹BᵀPA.
-  EXPECT_LT(dare_residual(A, B, Q, R, P).cwiseAbs().maxCoeff(), 1e-8 * P.cwiseAbs().maxCoeff());
-  EXPECT_LT((P - P.transpose()).cwiseAbs().maxCoeff(), 1e-9 * P.cwiseAbs().maxCoeff());
-  EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat6>(P).eigenvalues().minCoeff(), 0.0);
-  EXPECT_LT((K - lqr_gain(A, B, R, P)).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((P - P_oracle).cwiseAbs().maxCoeff(), 1e-6 * P_oracle.cwiseAbs().maxCoeff()) << "P\n" << P << "\noracle\n" << P_oracle;
+  EXPECT_LT((K - K_oracle).cwiseAbs().maxCoeff(), 1e-6 * K_oracle.cwiseAbs().maxCoeff()) << "K\n" << K << "\noracle\n" << K_oracle;
   // The spectrum is that of A + BK and lies inside the unit circle.
-  const Eigen::EigenSolver<Mat6> eig(A + B * K);
+  const Eigen::EigenSolver<Mat6> eig(J.A + J.B * K_oracle);
   double radius = 0;
   for (int i = 0; i < 6; ++i) radius = std::max(radius, std::abs(eig.eigenvalues()[i]));
-  EXPECT_NEAR(r["spectral_radius"].get<double>(), radius, 1e-9);
+  EXPECT_NEAR(r["spectral_radius"].get<double>(), radius, 1e-6);
   EXPECT_LT(radius, 1.0);
   ASSERT_EQ(r["eigenvalues"].size(), 6u);
   double largest = 0;
   for (const json& e : r["eigenvalues"]) largest = std::max(largest, std::hypot(e[0].get<double>(), e[1].get<double>()));
-  EXPECT_NEAR(largest, radius, 1e-9);
+  EXPECT_NEAR(largest, radius, 1e-6);
 }
 
 TEST_F(ServerTest, LinearizeAndLqrValidateTheirFields) {
