@@ -6,6 +6,8 @@ import {
   PNG, clickButton, clickSlider, controller, debug, launchBrowser, openDashboard, screenshotPath,
   selectOption, sessionView, setCheckbox, sleep, startRelay, startServer, waitForRun,
 } from './harness.mjs';
+import { COLOURS, angleDiff, colourExtent, columnCount, drawnAngle, matches } from './pixels.mjs';
+import { serverSteps, watchEventSources } from './wire.mjs';
 
 const TWO_PI = 2 * Math.PI;
 let server;
@@ -22,8 +24,9 @@ after(async () => {
 });
 
 /** Opens a fresh tab per test (one EventSource each) and closes it after `body`. */
-async function withPage(hash, body, { base = server.url, expectedErrors } = {}) {
-  const page = await openDashboard(browser.context, `${base}/${hash}`, { expectedErrors });
+async function withPage(hash, body, { base = server.url, expectedErrors, watchWire = false } = {}) {
+  const beforeGoto = watchWire ? async (p) => { p.wire = await watchEventSources(p); } : undefined;
+  const page = await openDashboard(browser.context, `${base}/${hash}`, { expectedErrors, beforeGoto });
   try {
     await body(page);
     assert.deepEqual(page.problems, [], 'console errors or uncaught exceptions');
@@ -33,18 +36,19 @@ async function withPage(hash, body, { base = server.url, expectedErrors } = {}) 
 }
 
 const lastState = (page) => debug(page, () => window.__quadlab.log.last);
-const stepCount = (page) => debug(page, () => window.__quadlab.log.length);
 
-/** Pixels of the scene canvas whose colour is within `tol` of `rgb`, in a box around (cx, cy). */
-function matches(png, rgb, cx, cy, half, tol = 40) {
-  const found = [];
-  for (let y = Math.max(0, Math.round(cy - half)); y < Math.min(png.height, cy + half); y++) {
-    for (let x = Math.max(0, Math.round(cx - half)); x < Math.min(png.width, cx + half); x++) {
-      const i = (y * png.width + x) * 4;
-      if (rgb.every((c, k) => Math.abs(png.data[i + k] - c) <= tol)) found.push([x, y]);
-    }
-  }
-  return found;
+/** The scene canvas as pixels, with the client → canvas offset and the metres-to-pixels scale. */
+async function sceneShot(page, name) {
+  const canvas = page.locator('#scene canvas');
+  const box = await canvas.boundingBox();
+  const png = PNG.sync.read(await canvas.screenshot({ path: screenshotPath(name) }));
+  const toCanvas = async (x, y) => {
+    const c = await debug(page, ([wx, wy]) => window.__quadlab.worldToClient(wx, wy), [x, y]);
+    return [c.x - box.x, c.y - box.y];
+  };
+  const [x0] = await toCanvas(0, 0);
+  const [x1] = await toCanvas(1, 0);
+  return { png, toCanvas, pxPerM: x1 - x0 };
 }
 
 describe('quadlab dashboard', () => {
@@ -83,13 +87,23 @@ describe('quadlab dashboard', () => {
 
   test('frames arrive and the plots grow', async () => {
     await withPage('#scenario=hover', async (page) => {
+      const chart = page.locator('.chart canvas').first(); // the position chart: x (m) and y (m)
+      const shot = async (name) => PNG.sync.read(await chart.screenshot({ path: screenshotPath(name) }));
       const before = await debug(page, () => ({ steps: window.__quadlab.log.length, plots: window.__quadlab.plotLengths() }));
+      const first = await shot('chart-before');
       await sleep(1500);
       const later = await debug(page, () => ({ steps: window.__quadlab.log.length, plots: window.__quadlab.plotLengths() }));
+      const second = await shot('chart-after');
       assert.ok(later.steps > before.steps + 50, `steps ${before.steps} → ${later.steps}`);
       assert.ok(later.plots.position > before.plots.position, `chart points ${before.plots.position} → ${later.plots.position}`);
-      const log = await debug(page, () => ({ n: window.__quadlab.log.n, duplicates: window.__quadlab.log.duplicates }));
-      assert.ok(log.n.every((n, i) => i === 0 || n > log.n[i - 1]), 'step numbers strictly increase');
+      // The x and y lines are drawn: their colours run across most of the plot's width, in both pictures,
+      // and the picture changed as the data grew.
+      for (const [png, when] of [[first, 'before'], [second, 'after']]) {
+        const line = colourExtent(png, [COLOURS.chartX, COLOURS.chartY], 20);
+        assert.ok(line.span > 0.6 * png.width && line.count > 0.6 * png.width,
+          `x/y lines ${when}: ${line.count} px over ${line.span} of ${png.width} columns`);
+      }
+      assert.ok(!first.data.equals(second.data), 'the chart was redrawn');
     });
   });
 
@@ -158,6 +172,24 @@ describe('quadlab dashboard', () => {
       assert.ok(thetaMax > TWO_PI - 0.2, `max planned θ = ${thetaMax}`);
       const costPoints = await debug(page, () => window.__quadlab.plotLengths().cost);
       assert.ok(costPoints > 1, 'the cost chart shows the iterations');
+      // The vehicle as drawn mid-flip, against the state it was drawn from: paused while θ is
+      // well away from 0 (mod 2π), its body's axis on screen is θ.
+      await page.waitForFunction(() => {
+        const th = window.__quadlab.log.last.z[4];
+        return th > 1.5 && th < 4.8;
+      }, null, { timeout: 30_000, polling: 10 });
+      await clickButton(page, 'pause');
+      await page.waitForFunction(() => window.__quadlab.app.run?.status === 'paused');
+      await sleep(300);
+      const state = await lastState(page);
+      const scene = await sceneShot(page, 'flip-pose');
+      const [cx, cy] = await scene.toCanvas(state.z[0], state.z[2]);
+      const drawn = drawnAngle(scene.png, cx, cy, 0.3 * scene.pxPerM);
+      assert.ok(drawn, `no vehicle drawn at (${cx.toFixed(0)}, ${cy.toFixed(0)})`);
+      assert.ok(Math.abs(angleDiff(drawn.angle, state.z[4])) < 0.15,
+        `drawn angle ${drawn.angle.toFixed(3)} vs θ = ${state.z[4].toFixed(3)} (${drawn.bodyPixels} body px)`);
+      await clickButton(page, 'play');
+
       const segment = await controller(page, 'segment').isVisible();
       assert.ok(segment, 'a scheduled scenario offers the segment picker');
 
@@ -219,7 +251,7 @@ describe('quadlab dashboard', () => {
     });
   });
 
-  test('CSV export: the API header and one row per step received', async () => {
+  test('CSV and JSON export: the API header, and the server\'s recorded steps cell by cell', async () => {
     await withPage('#scenario=hover', async (page) => {
       await clickButton(page, 'pause');
       await page.waitForFunction(() => window.__quadlab.app.run?.status === 'paused');
@@ -228,19 +260,34 @@ describe('quadlab dashboard', () => {
       await clickButton(page, 'download CSV');
       const file = await (await download).path();
       const lines = fs.readFileSync(file, 'utf8').trim().split('\n');
-      const steps = await stepCount(page);
+      const n = await debug(page, () => window.__quadlab.log.n);
+      const sessionId = await debug(page, () => window.__quadlab.sessionId);
+      // The oracle: the same steps as the server recorded them, read on a stream of our own
+      // (from step 1: Last-Event-ID cannot ask for step 0, which is the spec's initial state).
+      const skip = n[0] === 0 ? 1 : 0;
+      const recorded = await serverSteps(server.url, sessionId, n[skip] - 1, n.at(-1));
+      assert.ok(recorded.length > 20, `${recorded.length} steps recorded`);
+      assert.deepEqual(n.slice(skip), recorded.map((s) => s.n), 'the page holds the recorded steps');
       assert.equal(lines[0], 't,x,vx,y,vy,theta,omega,u1,u2,x_des,vx_des,y_des,vy_des,theta_des,omega_des');
-      assert.equal(lines.length - 1, steps, 'one row per step');
-      for (const line of lines.slice(1)) {
-        const cells = line.split(',');
-        assert.equal(cells.length, 15);
-        assert.ok(cells.slice(0, 7).every((c) => Number.isFinite(Number(c)) && c !== ''), `row ${line}`);
+      assert.equal(lines.length - 1, n.length, 'one row per step');
+      if (skip) {
+        const { spec } = await sessionView(server.url, page);
+        assert.deepEqual(lines[1].split(',').slice(0, 7).map(Number), [0, ...spec.initial_state], 'row 1: step 0');
       }
+      recorded.forEach((s, i) => {
+        const cells = lines[i + 1 + skip].split(',');
+        const expected = [s.t, ...s.z, ...s.u, ...s.z_des];
+        assert.equal(cells.length, 15);
+        assert.deepEqual(cells.map(Number), expected, `CSV row ${i + 1} (step ${s.n}): ${lines[i + 1]}`);
+      });
       const json = page.waitForEvent('download');
       await clickButton(page, 'download JSON');
       const run = JSON.parse(fs.readFileSync(await (await json).path(), 'utf8'));
-      assert.equal(run.t.length, steps);
-      assert.equal(run.z[0].length, 6);
+      assert.deepEqual(run.n.slice(skip), recorded.map((s) => s.n));
+      assert.deepEqual(run.t.slice(skip), recorded.map((s) => s.t));
+      assert.deepEqual(run.z.slice(skip), recorded.map((s) => s.z));
+      assert.deepEqual(run.u.slice(skip), recorded.map((s) => s.u));
+      assert.deepEqual(run.z_des.slice(skip), recorded.map((s) => s.z_des));
     });
   });
 
@@ -280,18 +327,35 @@ describe('quadlab dashboard', () => {
       await withPage('#scenario=hover', async (page) => {
         const streams = [];
         page.on('request', (req) => req.url().endsWith('/events') && streams.push(req.url()));
+        const { wire } = page;
         await sleep(500);
         const before = (await lastState(page)).n;
         relay.dropAll();
         await page.waitForFunction(() => document.querySelector('#status-connection').dataset.state === 'reconnecting', null, { timeout: 5000 });
         await page.waitForFunction(() => document.querySelector('#status-connection').dataset.state === 'open', null, { timeout: 15_000 });
         await page.waitForFunction((n0) => window.__quadlab.log.last.n > n0 + 100, before, { timeout: 10_000 });
-        const log = await debug(page, () => ({ n: window.__quadlab.log.n, duplicates: window.__quadlab.log.duplicates, dropped: window.__quadlab.log.dropped }));
-        assert.ok(log.n.every((n, i) => i === 0 || n > log.n[i - 1]), 'no step twice, in order');
-        const gaps = log.n.filter((n, i) => i > 0 && n !== log.n[i - 1] + 1).length;
-        console.log(`reconnect: ${streams.length} new stream(s), ${log.duplicates} replayed steps ignored, ${gaps} gaps, ${log.dropped} dropped by the server`);
+        const sessionId = await debug(page, () => window.__quadlab.sessionId);
+        // Step 0 cannot be replayed by Last-Event-ID; compare from step 1 on.
+        const received = wire.steps().filter((st) => st.n >= 1);
+        const first = received[0].n;
+        const last = received.at(-1).n;
+        const recorded = await serverSteps(server.url, sessionId, first - 1, last);
+
+        // On the wire, over both connections: every step the server recorded from the first to
+        // the last one received, exactly once each, in order, with the server's values.
+        assert.equal(wire.streams().size, 2, 'the frames came on two connections');
+        assert.ok(received.some((s) => s.n <= before) && received.some((s) => s.n > before + 100));
+        const counts = new Map();
+        for (const s of received) counts.set(s.n, (counts.get(s.n) ?? 0) + 1);
+        const twice = [...counts].filter(([, c]) => c > 1).map(([n]) => n);
+        assert.deepEqual(twice, [], 'steps received twice on the wire');
+        assert.deepEqual(received.map((s) => s.n), recorded.map((s) => s.n), 'steps missing on the wire');
+        received.forEach((s, i) => assert.deepEqual([s.t, s.z, s.u], [recorded[i].t, recorded[i].z, recorded[i].u], `step ${s.n}`));
+        const log = await debug(page, () => ({ n: window.__quadlab.log.n, duplicates: window.__quadlab.log.duplicates }));
+        assert.deepEqual(log.n.filter((n) => n >= first && n <= last), recorded.map((s) => s.n), 'the page log is the recording');
+        console.log(`reconnect: ${streams.length} new stream(s), ${received.length} steps on the wire, ${log.duplicates} replayed steps ignored by the page`);
         assert.equal(streams.length, 1, 'one new EventSource after the drop');
-      }, { base: relay.url, expectedErrors: [/ERR_CONNECTION|net::ERR_/] });
+      }, { base: relay.url, expectedErrors: [/ERR_CONNECTION|net::ERR_/], watchWire: true });
     } finally {
       await relay.close();
     }
@@ -353,6 +417,7 @@ describe('quadlab dashboard', () => {
       await page.waitForFunction((n) => window.__quadlab.log.last.n === n + 1, n0, { timeout: 5000 });
       await sleep(400);
       assert.equal((await lastState(page)).n, n0 + 1, 'one step, then still paused');
+      const { wire } = page;
       await clickButton(page, 'reset');
       await page.waitForFunction((n) => !window.__quadlab.log.last || window.__quadlab.log.last.n < n, n0, { timeout: 5000 });
       const view = await sessionView(server.url, page);
@@ -361,9 +426,16 @@ describe('quadlab dashboard', () => {
       await page.waitForFunction(() => window.__quadlab.log.length > 30, null, { timeout: 5000 });
       const log = await debug(page, () => ({ n: window.__quadlab.log.n, x: window.__quadlab.log.z[0] }));
       assert.ok(log.n[0] <= 5, `the log restarts with the run (first n ${log.n[0]})`);
-      assert.ok(log.n.every((n, i) => i === 0 || n > log.n[i - 1]));
+      // On the wire after the reset: step 0 once, then every step once in order, and the page's
+      // log is exactly what came after the last step 0.
+      const received = wire.steps().map((st) => st.n);
+      const restart = received.lastIndexOf(0);
+      assert.ok(restart >= 0, `step 0 came on the wire after the reset: ${received.slice(0, 10)}`);
+      const after = received.slice(restart);
+      assert.ok(after.every((n, i) => n === i), `steps after the reset: ${after.slice(0, 20)}`);
+      assert.deepEqual(log.n.slice(0, after.length), after.slice(0, log.n.length));
       assert.ok(Math.abs(log.x[0] - view.spec.initial_state[0]) < 0.05, 'back at the initial state');
-    });
+    }, { watchWire: true });
   });
 
   test('the scene zooms with the wheel, pans with a right drag and can follow the vehicle', async () => {
@@ -381,7 +453,20 @@ describe('quadlab dashboard', () => {
         return q.worldToClient(1, 0).x - q.worldToClient(0, 0).x > s * 1.1;
       }, before, { timeout: 5000 });
 
+      // The grid on screen follows the zoom: lines 1 m apart at the new scale, around the
+      // world x nearest the canvas centre (x = 0 is the brighter axis line).
+      const zoomed = await sceneShot(page, 'zoomed');
+      assert.ok(zoomed.pxPerM > before * 1.1, `scale ${before} → ${zoomed.pxPerM}`);
+      const [x0] = await zoomed.toCanvas(0, 0);
+      const gx = Math.round((zoomed.png.width / 2 - x0) / zoomed.pxPerM);
+      const lineColour = (wx) => (wx === 0 ? COLOURS.axes : COLOURS.grid);
+      for (const wx of [gx - 1, gx, gx + 1]) {
+        const n = columnCount(zoomed.png, (await zoomed.toCanvas(wx, 0))[0], lineColour(wx));
+        assert.ok(n > 0.5 * zoomed.png.height, `grid line x = ${wx} m drawn: ${n} of ${zoomed.png.height} px`);
+      }
+
       const origin = await toClient(0, 0);
+      const lineBefore = (await zoomed.toCanvas(gx, 0))[0];
       await page.mouse.move(cx, cy);
       await page.mouse.down({ button: 'right' });
       await page.mouse.move(cx + 120, cy + 60, { steps: 5 });
@@ -389,6 +474,18 @@ describe('quadlab dashboard', () => {
       const moved = await toClient(0, 0);
       assert.ok(Math.abs(moved.x - origin.x - 120) < 15 && Math.abs(moved.y - origin.y - 60) < 15,
         `the origin followed the drag: (${origin.x}, ${origin.y}) → (${moved.x}, ${moved.y})`);
+      // And on screen: the grid line moved right with the drag, and its old column is empty
+      // (120 px is not a whole number of cells at this scale, checked below).
+      await sleep(300);
+      const panned = await sceneShot(page, 'panned');
+      const lineAfter = (await panned.toCanvas(gx, 0))[0];
+      const cellPhase = (120 / panned.pxPerM) % 1;
+      assert.ok(cellPhase > 0.15 && cellPhase < 0.85, `a 120 px drag is ${cellPhase} of a cell`);
+      assert.ok(Math.abs(lineAfter - lineBefore - 120) < 15, `grid column ${lineBefore} → ${lineAfter}`);
+      const onLine = columnCount(panned.png, lineAfter, lineColour(gx));
+      const offLine = columnCount(panned.png, lineBefore, COLOURS.axes); // any grey between the background and the axes
+      assert.ok(onLine > 0.5 * panned.png.height, `the grid line is drawn at its new column: ${onLine} px`);
+      assert.ok(offLine < 0.1 * panned.png.height, `no grid line is left at the old column: ${offLine} px`);
 
       await setCheckbox(page, 'Run', true); // "follow vehicle", the Run folder's one checkbox
       await sleep(500);

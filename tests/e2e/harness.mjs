@@ -135,10 +135,12 @@ const IGNORED_CONSOLE = [/GPU stall due to ReadPixels/];
 
 /**
  * Opens the dashboard in a new tab and waits until a session streams frames and has a plan.
- * page.problems collects console errors and uncaught exceptions.
+ * page.problems collects console errors and uncaught exceptions. beforeGoto(page) runs before the
+ * page loads (e.g. to watch its event streams from the first message).
  */
-export async function openDashboard(context, url, { expectedErrors = [] } = {}) {
+export async function openDashboard(context, url, { expectedErrors = [], beforeGoto } = {}) {
   const page = await context.newPage();
+  await beforeGoto?.(page);
   page.problems = [];
   const ignored = [...IGNORED_CONSOLE, ...expectedErrors];
   page.on('console', (msg) => {
