@@ -8,9 +8,10 @@ import os from 'node:os';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import {
-  REPO, WEB_ROOT, clickSlider, debug, launchBrowser, openDashboard, report, screenshotPath, selectOption,
+  PNG, REPO, WEB_ROOT, clickSlider, debug, launchBrowser, openDashboard, report, screenshotPath, selectOption,
   sleep, startServer, waitForRun,
 } from './harness.mjs';
+import { COLOURS, colourExtent, matches } from './pixels.mjs';
 
 let server;
 let browser;
@@ -74,7 +75,7 @@ describe('dashboard figures', () => {
       report('page load: slowest asset fetch', load.slowest.ms, `ms (${load.slowest.name}, ${load.slowest.bytes} B on the wire)`);
       report('page load: DOMContentLoaded', load.dom, 'ms');
       report('page load: load event', load.load, 'ms');
-      report('page load: first streamed frame on screen', load.frame, 'ms');
+      report('page load: first streamed frame on screen (after its render)', load.frame, 'ms');
 
       const sample = () => debug(page, () => ({
         ...window.__quadlab.sceneStats(),
@@ -124,7 +125,23 @@ describe('dashboard figures', () => {
       // Written to tests/e2e/output/ always, and over the committed docs/dashboard.png only when
       // asked (QUADLAB_UPDATE_DOCS=1), so a test run leaves the work tree clean.
       const file = screenshotPath('dashboard');
+      const before = await debug(page, () => window.__quadlab.log.last);
       await page.screenshot({ path: file });
+      const after = await debug(page, () => window.__quadlab.log.last);
+      // A size figure of a blank page would mean nothing: the picture shows the vehicle where the
+      // state puts it (somewhere between the steps read just before and after the shot) and the
+      // position chart's line.
+      const png = PNG.sync.read(fs.readFileSync(file));
+      const points = [];
+      for (const z of [before.z, after.z]) points.push(await debug(page, ([x, y]) => window.__quadlab.worldToClient(x, y), [z[0], z[2]]));
+      const scale = await debug(page, () => window.__quadlab.worldToClient(1, 0).x - window.__quadlab.worldToClient(0, 0).x);
+      const [mx, my] = [(points[0].x + points[1].x) / 2, (points[0].y + points[1].y) / 2];
+      const half = Math.hypot(points[1].x - points[0].x, points[1].y - points[0].y) / 2 + 0.3 * scale;
+      const body = matches(png, COLOURS.body, mx, my, half, 30);
+      assert.ok(body.length >= 10, `vehicle body pixels near (${mx.toFixed(0)}, ${my.toFixed(0)}): ${body.length}`);
+      const chart = await page.locator('.chart canvas').first().boundingBox();
+      const line = colourExtent(png, [COLOURS.chartX, COLOURS.chartY], 20, chart);
+      assert.ok(line.span > 0.6 * chart.width && line.count > 0.6 * chart.width, `position chart x/y lines: ${line.count} px over ${line.span} columns`);
       if (process.env.QUADLAB_UPDATE_DOCS === '1') fs.copyFileSync(file, path.join(REPO, 'docs/dashboard.png'));
       const kib = fs.statSync(file).size / 1024;
       report('dashboard screenshot size', kib, 'KiB');

@@ -75,7 +75,6 @@ function onFrame(frame) {
   refreshPlots();
   // Status events come about once a second; the clock in the bar follows the frames.
   if (app.run) status.showRun({ ...app.run, t: last.t, step: last.n }, log.dropped);
-  if (app.metrics.firstFrameMs === null) app.metrics.firstFrameMs = performance.now();
 }
 
 // A speed-only PATCH re-announces the flying plan under the new revision: not a new solve.
@@ -233,7 +232,11 @@ async function main() {
   window.addEventListener('error', (e) => status.toast('error', `Unexpected error: ${e.message}`));
   window.addEventListener('unhandledrejection', (e) => status.toast('error', `Unexpected error: ${e.reason?.message ?? e.reason}`));
 
-  scene.init(document.querySelector('#scene'), { onPush: (impulse) => session.command('push', impulse), onPlanDrawn });
+  scene.init(document.querySelector('#scene'), { onPush: (impulse) => session.command('push', impulse),
+    onPlanDrawn,
+    // The first streamed frame is on screen once the render after its pose has run.
+    onVehicleDrawn: (time) => { app.metrics.firstFrameMs ??= time; },
+  });
   plots.init(document);
   gui.init(document.querySelector('#controls'), {
     scenario: (name) => start(name, {}, app.speed),

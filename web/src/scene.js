@@ -23,13 +23,14 @@ const PUSH_MAX = 3; // m/s, so a far click is a shove and not a teleport
 let container, renderer, scene, camera, controls;
 let vehicle, arrows, planLine, trail, referenceGroup, desMarker;
 let hooks = {};
+let vehicleMoved = false; // a new pose waits for the next render (onVehicleDrawn)
 let dirty = true;
 let follow = false;
 let planRevision = null; // revision of a plan set but not yet rendered
 const position = new THREE.Vector2();
 const counters = { ticks: 0, renders: 0, renderMs: 0 }; // for the frame-rate figures
 
-/** hooks: onPush(impulse [dvx, dvy, dω]), onPlanDrawn(revision, time). */
+/** hooks: onPush(impulse [dvx, dvy, dω]), onPlanDrawn(revision, time), onVehicleDrawn(time). */
 export function init(element, sceneHooks) {
   container = element;
   hooks = sceneHooks;
@@ -112,6 +113,10 @@ function animate() {
     hooks.onPlanDrawn?.(planRevision, performance.now());
     planRevision = null;
   }
+  if (vehicleMoved) {
+    hooks.onVehicleDrawn?.(performance.now());
+    vehicleMoved = false;
+  }
 }
 
 /** Rebuilds the vehicle for an arm length r (m): body, rotor 1 at +x, rotor 2 at −x, arrows. */
@@ -148,6 +153,7 @@ export function showVehicle(z, u, zDes) {
     arrows[i].setLength(Math.max(Math.abs(thrust) * ARROW_M_PER_N, 1e-3), 0.06, 0.05);
   });
   if (zDes && zDes[0] !== null) desMarker.position.set(zDes[0], zDes[2], 0.5);
+  vehicleMoved = true;
   dirty = true;
 }
 
