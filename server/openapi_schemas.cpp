@@ -13,9 +13,10 @@ namespace {
 constexpr const char* kSchemas = R"json({
   "Error": {"type": "object", "required": ["error"], "properties": {"error": {"type": "object",
     "required": ["code", "message", "field"], "properties": {
-      "code": {"type": "string", "enum": ["bad_json", "bad_request", "not_found", "method_not_allowed",
-        "length_required", "payload_too_large", "uri_too_long", "unsupported_media_type", "invalid_field",
-        "too_many_requests", "session_limit", "internal", "http_error"]},
+      "code": {"type": "string", "enum": ["bad_json", "too_deep", "bad_request", "not_found", "method_not_allowed",
+        "request_timeout", "length_required", "payload_too_large", "uri_too_long", "unsupported_media_type",
+        "headers_too_large", "invalid_field", "too_many_requests", "session_limit", "stream_limit",
+        "connection_limit", "internal", "http_error"]},
       "message": {"type": "string"},
       "field": {"type": "string", "nullable": true, "example": "controller.R[1]"}}}}},
   "Vec6": {"type": "array", "items": {"type": "number"}, "minItems": 6, "maxItems": 6,
