@@ -22,7 +22,7 @@ constexpr auto kPollSlice = std::chrono::milliseconds(100);  // how often a wait
 bool starts_with_nocase(std::string_view line, std::string_view prefix) {
   return line.size() >= prefix.size() &&
          std::equal(prefix.begin(), prefix.end(), line.begin(),
-                    [](char a, char b) { return std::tolower(static_cast<unsigned char>(a)) == b; });
+                    [](char want, char have) { return std::tolower(static_cast<unsigned char>(have)) == want; });
 }
 
 std::string_view trim(std::string_view s) {

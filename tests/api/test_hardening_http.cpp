@@ -123,16 +123,26 @@ TEST_F(HardeningTest, HeadsAreBoundedInSizeCountAndTime) {
   }
 }
 
-// Clients that send half a head and then nothing, more of them than there are workers, do not
-// keep a REST call from being answered (before: each held a worker until its 5 s read timeout).
-TEST_F(HardeningTest, SilentClientsHoldNoWorker) {
+// Clients that send a head and part of a body and then nothing, more of them than there are
+// workers, do not keep a REST call from being answered (before: each held a worker until its read
+// timeout). The quick client gives up long before any deadline of the server's would free a worker.
+TEST(HardeningWorkers, SilentClientsHoldNoWorker) {
+  auto config = TestServer::default_config();
+  config.threads = 20;
+  config.sessions.max_sessions = 4;
+  config.connections.request_timeout = 30s;
+  TestServer server(config);
   std::vector<std::unique_ptr<RawSocket>> silent;
-  for (int i = 0; i < 3 * server_.app().http().threads(); ++i) {
-    silent.push_back(std::make_unique<RawSocket>(server_.port()));
-    silent.back()->send("POST /api/runs HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n{\"hori");
+  for (const char* head : {"POST /api/runs HTTP/1.1\r\nHost: x\r\ncontent-length: 100\r\n\r\n{\"hori",
+                           "POST /api/runs HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n",
+                           "GET /api/health HTTP/1.1\r\nHost: x\r\n"}) {
+    for (int i = 0; i < 2 * server.app().http().threads(); ++i) {
+      silent.push_back(std::make_unique<RawSocket>(server.port()));
+      silent.back()->send(head);
+    }
   }
-  httplib::Client quick = server_.client();
-  quick.set_read_timeout(1);  // well under the workers' deadline: only a free worker can answer
+  httplib::Client quick = server.client();
+  quick.set_read_timeout(1);
   for (int i = 0; i < 5; ++i) {
     const auto res = quick.Get("/api/health");
     ASSERT_TRUE(res) << httplib::to_string(res.error());
