@@ -24,9 +24,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using httplib::Server;
 
-// httplib runs the pre-routing handler and the logger of one request on the same worker thread.
-thread_local Clock::time_point request_started;
-
 std::string lower_trimmed(std::string s) {
   const auto space = [](unsigned char c) { return std::isspace(c) != 0; };
   s.erase(s.begin(), std::find_if_not(s.begin(), s.end(), space));
@@ -118,7 +115,7 @@ ApiError error_for_status(int status, const httplib::Request& req) {
 }
 
 void log_request(const httplib::Request& req, const httplib::Response& res) {
-  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - request_started).count();
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - GuardedServer::request_started()).count();
   std::fprintf(stderr, "%s %s %d %.1f ms\n", req.method.c_str(), req.path.c_str(), res.status, ms);
 }
 
@@ -151,7 +148,6 @@ void App::install_handlers() {
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
   http_.set_pre_routing_handler([root = config_.web_root](const httplib::Request& req, httplib::Response& res) {
-    request_started = Clock::now();
     no_length_means_no_body(req);
     const bool api = req.path == "/api" || req.path.rfind("/api/", 0) == 0;
     return api ? route_api(req, res) : route_static(req, res, root);

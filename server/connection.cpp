@@ -126,6 +126,10 @@ void Connection::started_now() {
 }
 
 bool Connection::read_available(std::size_t max_buffered) {
+  if (pos_ == buf_.size()) {  // all consumed: a long body is streamed through, never kept whole
+    buf_.clear();
+    pos_ = 0;
+  }
   char chunk[16 * 1024];
   while (!eof_ && (lingering_ || unread().size() < max_buffered)) {
     const std::size_t want = lingering_ ? sizeof chunk : std::min(sizeof chunk, max_buffered - unread().size());

@@ -18,6 +18,7 @@ namespace {
 thread_local Connection* current_connection = nullptr;
 thread_local ConnectionPool* current_pool = nullptr;
 thread_local bool reject_connection = false;
+thread_local ConnectionClock::time_point serving_since;
 
 // httplib reads and writes a request through this: first what the waiting room read ahead, then
 // the socket, never past the request's deadline or its byte limit.
@@ -186,8 +187,11 @@ std::size_t GuardedServer::open_connections() const {
   return pool == nullptr ? 0 : pool->open();
 }
 
+ConnectionClock::time_point GuardedServer::request_started() { return serving_since; }
+
 bool GuardedServer::serve_one(Connection& c, bool last) {
   ConnectionStream stream(c, current_pool->stopping());
+  serving_since = ConnectionClock::now();
   current_connection = &c;
   bool connection_closed = false;
   const bool written = process_request(stream, last, connection_closed, nullptr);

@@ -32,6 +32,9 @@ class GuardedServer : public httplib::Server {
   const ConnectionLimits& limits() const { return limits_; }
   std::size_t open_connections() const;
 
+  // When the request this thread serves began to be served (for the access log's duration).
+  static ConnectionClock::time_point request_started();
+
   // One request on `c` (already read ahead); false when the connection is to end after it.
   bool serve_one(Connection& c, bool last);
 

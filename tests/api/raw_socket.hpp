@@ -43,31 +43,16 @@ class RawSocket {
   // is in received().
   bool read_until_closed(std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
-    for (;;) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-      if (left.count() <= 0) return false;
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
-      char buf[8192];
-      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) return true;  // closed (or reset)
-      received_.append(buf, static_cast<std::size_t>(n));
-    }
+    for (Read r; (r = read_some(deadline)) != Read::timeout;)
+      if (r == Read::closed) return true;
+    return false;
   }
 
   // Reads until `text` has arrived (true) or `timeout` passes or the server closes (false).
   bool read_until(const std::string& text, std::chrono::milliseconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (received_.find(text) == std::string::npos) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-      if (left.count() <= 0) return false;
-      pollfd p{fd_, POLLIN, 0};
-      if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
-      char buf[8192];
-      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
-      if (n <= 0) return false;
-      received_.append(buf, static_cast<std::size_t>(n));
-    }
+    while (received_.find(text) == std::string::npos)
+      if (read_some(deadline) != Read::data) return false;
     return true;
   }
 
@@ -84,6 +69,23 @@ class RawSocket {
   int status() const { return received_.rfind("HTTP/1.1 ", 0) == 0 ? std::stoi(received_.substr(9, 3)) : 0; }
 
  private:
+  enum class Read { data, closed, timeout };
+
+  // One recv, waiting at most until `deadline`.
+  Read read_some(std::chrono::steady_clock::time_point deadline) {
+    for (;;) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) return Read::timeout;
+      pollfd p{fd_, POLLIN, 0};
+      if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
+      char buf[8192];
+      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n <= 0) return Read::closed;  // closed (or reset)
+      received_.append(buf, static_cast<std::size_t>(n));
+      return Read::data;
+    }
+  }
+
   int fd_;
   bool connected_ = false;
   std::string received_;
