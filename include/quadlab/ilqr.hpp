@@ -62,38 +62,56 @@ struct Solution {
 };
 
 // Dynamics is any type with `Vec6 step(z, u)` and `Jacobians linearize(z, u)` (PlanarQuadrotor,
-// or a linear model in the tests).
+// or a linear model in the tests). A PlanarQuadrotor with the Euler integrator takes the
+// structured path: the rollout keeps sinθ, cosθ of every stage and the backward pass builds A, B
+// from them in closed form (EulerLqStage), so there is no separate linearisation pass.
 template <class Dynamics>
 class IlqrSolver {
+  static constexpr bool kHasEulerPath = requires(const Dynamics& d, const Vec6& z, const Vec2& u, SinCos sc) {
+    d.is_euler();
+    d.euler_step(z, u, sc);
+    d.euler_jacobians(u, sc);
+  };
+
  public:
   explicit IlqrSolver(Dynamics dynamics, IlqrSettings settings = {})
-      : dynamics_(std::move(dynamics)), settings_(settings) {}
+      : dynamics_(std::move(dynamics)), settings_(settings) {
+    if constexpr (kHasEulerPath) euler_ = dynamics_.is_euler();
+  }
 
   const IlqrSettings& settings() const { return settings_; }
 
-  // Solves `problem` starting from the controls u_init (size N). Memory is sized once here; the
-  // iterations do not allocate.
+  // Sizes the workspace for horizon N. solve() does it too; a caller that keeps one solver (a
+  // live session re-planning) calls it once, and then no solve of horizon ≤ N allocates.
+  void reserve(int N) {
+    sol_.z.reserve(N + 1);
+    sol_.u.reserve(N);
+    sol_.K.reserve(N);
+    sol_.k.reserve(N);
+    sol_.log.reserve(settings_.max_iterations + 2);
+    z_new_.reserve(N + 1);
+    u_new_.reserve(N);
+    sc_.reserve(N);
+    sc_new_.reserve(N);
+    if (!euler_) stages_.reserve(N);
+  }
+
+  // Solves `problem` starting from the controls u_init (size N). The iterations do not allocate.
   const Solution& solve(const Problem& problem, std::span<const Vec2> u_init, const IterationCallback& callback = {}) {
     const auto started = std::chrono::steady_clock::now();
     const auto elapsed_ms = [&] {
       return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
     };
-    problem_ = &problem;
-    resize(problem.horizon());
-    mu_ = 0.0;
-    delta_ = 1.0;
-    sol_.status = SolveStatus::max_iterations;
-    sol_.iterations = 0;
-    sol_.log.clear();
+    start(problem);
     for (int n = 0; n < N_; ++n) sol_.u[n] = clamp(u_init[n]);
 
-    sol_.cost = rollout(sol_.u, sol_.z);
+    sol_.cost = rollout();
     if (!std::isfinite(sol_.cost)) return finish(SolveStatus::diverged, elapsed_ms());
     if (!report({0, sol_.cost, 0.0, 0.0, elapsed_ms()}, callback)) return finish(SolveStatus::cancelled, elapsed_ms());
 
     while (sol_.iterations < settings_.max_iterations) {
       ++sol_.iterations;
-      linearize();
+      if (!linearized_) linearize();  // after a failed line search the trajectory is unchanged
       SweepResult sweep = backwardPass();
       while (!sweep.ok) {  // Quu + μI not PD: raise μ and sweep again
         if (!increaseRegularization()) return finish(SolveStatus::line_search_failed, elapsed_ms());
@@ -108,7 +126,7 @@ class IlqrSolver {
       double alpha = 1.0;
       double cost_new = INFINITY;
       for (int i = 0; i < settings_.max_line_search; ++i, alpha *= 0.5) {
-        cost_new = forwardPass(alpha);
+        cost_new = forwardPass(alpha, sol_.cost);
         if (cost_new < sol_.cost) break;
       }
       if (!(cost_new < sol_.cost)) {
@@ -116,9 +134,7 @@ class IlqrSolver {
         continue;
       }
       const double relative_decrease = (sol_.cost - cost_new) / std::max(std::abs(sol_.cost), 1e-300);
-      sol_.z.swap(z_new_);
-      sol_.u.swap(u_new_);
-      sol_.cost = cost_new;
+      accept(cost_new);
       // A step the line search had to cut means the quadratic model over-reached: damp the next
       // one (raise μ). A full step relaxes μ. This roughly halves the iterations of the boxed flip.
       if (alpha < 1.0) {
@@ -134,69 +150,128 @@ class IlqrSolver {
   }
 
  private:
-  void resize(int N) {
-    N_ = N;
-    sol_.z.resize(N + 1);
-    sol_.u.resize(N);
-    sol_.K.assign(N, Mat26::Zero());
-    sol_.k.assign(N, Vec2::Zero());
-    sol_.log.reserve(settings_.max_iterations + 2);
-    z_new_.resize(N + 1);
-    u_new_.resize(N);
-    stages_.resize(N);
+  void start(const Problem& problem) {
+    problem_ = &problem;
+    N_ = problem.horizon();
+    reserve(N_);
+    sol_.z.resize(N_ + 1);
+    sol_.u.resize(N_);
+    sol_.K.assign(N_, Mat26::Zero());
+    sol_.k.assign(N_, Vec2::Zero());
+    z_new_.resize(N_ + 1);
+    u_new_.resize(N_);
+    sc_.resize(N_);
+    sc_new_.resize(N_);
+    if (!euler_) stages_.resize(N_);
+    // Stage costs are ½ weighted squares, never negative, when the weights are not: then a
+    // rollout whose running cost already reaches the incumbent's can stop early.
+    costs_nonnegative_ = (problem.r.array() >= 0.0).all();
+    for (const Vec6& q : problem.q) costs_nonnegative_ = costs_nonnegative_ && (q.array() >= 0.0).all();
+    mu_ = 0.0;
+    delta_ = 1.0;
+    linearized_ = false;
+    sol_.status = SolveStatus::max_iterations;
+    sol_.iterations = 0;
+    sol_.log.clear();
   }
 
   Vec2 clamp(const Vec2& u) const { return u.cwiseMax(problem_->u_min).cwiseMin(problem_->u_max); }
 
-  // Simulates u from z0 into z and returns J, or +∞ if the state leaves the sane range.
-  double rollout(std::span<const Vec2> u, std::span<Vec6> z) const {
-    z[0] = problem_->z0;
-    for (int n = 0; n < N_; ++n) {
-      z[n + 1] = dynamics_.step(z[n], u[n]);
-      if (!(z[n + 1].cwiseAbs().maxCoeff() < settings_.state_limit)) return INFINITY;
+  // z_next = F(z, u); returns the stage cost of (z, u). The Euler path keeps sinθ, cosθ in sc.
+  double advance(int n, const Vec6& z, const Vec2& u, Vec6& z_next, SinCos& sc) const {
+    if constexpr (kHasEulerPath) {
+      if (euler_) {
+        sc = sincos_theta(z);
+        z_next = dynamics_.euler_step(z, u, sc);
+        return problem_->stage_cost(n, z, u);
+      }
     }
-    const double J = problem_->cost(z, u);
+    z_next = dynamics_.step(z, u);
+    return problem_->stage_cost(n, z, u);
+  }
+
+  bool sane(const Vec6& z) const { return z.cwiseAbs().maxCoeff() < settings_.state_limit; }
+
+  // Simulates sol_.u from z0 into sol_.z and returns J, or +∞ if the state leaves the sane range.
+  double rollout() {
+    sol_.z[0] = problem_->z0;
+    double J = 0.0;
+    for (int n = 0; n < N_; ++n) {
+      J += advance(n, sol_.z[n], sol_.u[n], sol_.z[n + 1], sc_[n]);
+      if (!sane(sol_.z[n + 1])) return INFINITY;
+    }
+    J += problem_->terminal_cost(sol_.z[N_]);
     return std::isfinite(J) ? J : INFINITY;
   }
 
-  // Dynamics Jacobians and cost derivatives along the current trajectory.
-  void linearize() {
+  // u = u_n + α k_n + K_n (z − z_n), clamped to the box; returns the new cost, or +∞ once the
+  // running cost reaches J_reject (the step would be refused anyway).
+  double forwardPass(double alpha, double J_reject) {
+    if (!costs_nonnegative_) J_reject = INFINITY;
+    z_new_[0] = problem_->z0;
+    double J = 0.0;
+    for (int n = 0; n < N_; ++n) {
+      u_new_[n] = clamp(sol_.u[n] + alpha * sol_.k[n] + sol_.K[n] * (z_new_[n] - sol_.z[n]));
+      J += advance(n, z_new_[n], u_new_[n], z_new_[n + 1], sc_new_[n]);
+      if (!sane(z_new_[n + 1]) || !(J < J_reject)) return INFINITY;
+    }
+    J += problem_->terminal_cost(z_new_[N_]);
+    return std::isfinite(J) ? J : INFINITY;
+  }
+
+  void accept(double cost_new) {
+    sol_.z.swap(z_new_);
+    sol_.u.swap(u_new_);
+    sc_.swap(sc_new_);
+    sol_.cost = cost_new;
+    linearized_ = false;
+  }
+
+  // The stage's cost derivatives along the current trajectory (the dynamics come separately).
+  template <class Stage>
+  void cost_terms(int n, Stage& s) const {
     const Problem& p = *problem_;
-    const bool limited = p.limited();
+    s.q = p.q[n];
+    s.lz = p.q[n].cwiseProduct(sol_.z[n] - p.z_des[n]);
+    s.R = p.r.asDiagonal();
+    s.lu = p.r.cwiseProduct(sol_.u[n] - p.u_ref);
+    if (p.limited()) {
+      s.du_min = p.u_min - sol_.u[n];
+      s.du_max = p.u_max - sol_.u[n];
+    }
+  }
+
+  // Dense path only: Jacobians and cost derivatives of every stage into stages_.
+  void linearize() {
+    linearized_ = true;
+    if (euler_) return;  // the Euler path builds its stages inside the backward pass
     for (int n = 0; n < N_; ++n) {
       LqStage& s = stages_[n];
       const Jacobians J = dynamics_.linearize(sol_.z[n], sol_.u[n]);
       s.A = J.A;
       s.B = J.B;
-      s.q = p.q[n];
-      s.lz = p.q[n].cwiseProduct(sol_.z[n] - p.z_des[n]);
-      s.R = p.r.asDiagonal();
-      s.lu = p.r.cwiseProduct(sol_.u[n] - p.u_ref);
-      if (limited) {
-        s.du_min = p.u_min - sol_.u[n];
-        s.du_max = p.u_max - sol_.u[n];
-      }
+      cost_terms(n, s);
     }
   }
 
   SweepResult backwardPass() {
     const Problem& p = *problem_;
+    const bool limited = p.limited();
     Value V_N;
     V_N.Vxx = p.q[N_].asDiagonal();
     V_N.Vx = p.q[N_].cwiseProduct(sol_.z[N_] - p.z_des[N_]);
-    return riccati_sweep(stages_, V_N, mu_, problem_->limited(), sol_.K, sol_.k);
-  }
-
-  // u = u_n + α k_n + K_n (z − z_n), clamped to the box; returns the new cost.
-  double forwardPass(double alpha) {
-    z_new_[0] = problem_->z0;
-    for (int n = 0; n < N_; ++n) {
-      u_new_[n] = clamp(sol_.u[n] + alpha * sol_.k[n] + sol_.K[n] * (z_new_[n] - sol_.z[n]));
-      z_new_[n + 1] = dynamics_.step(z_new_[n], u_new_[n]);
-      if (!(z_new_[n + 1].cwiseAbs().maxCoeff() < settings_.state_limit)) return INFINITY;
+    if constexpr (kHasEulerPath) {
+      if (euler_) {
+        const auto stage_at = [&](int n) {
+          EulerLqStage s;
+          s.AB = dynamics_.euler_jacobians(sol_.u[n], sc_[n]);
+          cost_terms(n, s);
+          return s;
+        };
+        return riccati_sweep(N_, stage_at, V_N, mu_, limited, sol_.K, sol_.k);
+      }
     }
-    const double J = problem_->cost(z_new_, u_new_);
-    return std::isfinite(J) ? J : INFINITY;
+    return riccati_sweep(stages_, V_N, mu_, limited, sol_.K, sol_.k);
   }
 
   // Tassa's schedule: μ grows (and shrinks) geometrically with an accelerating factor δ.
@@ -226,13 +301,17 @@ class IlqrSolver {
 
   Dynamics dynamics_;
   IlqrSettings settings_;
+  bool euler_ = false;  // the structured path (see the class comment)
   const Problem* problem_ = nullptr;
   int N_ = 0;
   double mu_ = 0.0;
   double delta_ = 1.0;
-  std::vector<LqStage> stages_;
+  bool linearized_ = false;  // stages_ (dense path) describe the current trajectory
+  bool costs_nonnegative_ = true;
+  std::vector<LqStage> stages_;  // dense path only
   std::vector<Vec6> z_new_;
   std::vector<Vec2> u_new_;
+  std::vector<SinCos> sc_, sc_new_;  // sinθ, cosθ along sol_.z and z_new_
   Solution sol_;
 };
 

@@ -25,6 +25,34 @@ struct Jacobians {
   Mat62 B;
 };
 
+// The same A and B of the Euler step, kept as their eight non-trivial numbers: A = I plus dt at
+// (x, vx), (y, vy), (θ, ω) and A_vx_theta, A_vy_theta in column θ; B has three non-zero rows,
+// vx: (B_vx, B_vx), vy: (B_vy, B_vy), ω: (B_omega, −B_omega). The Riccati step multiplies by them
+// in closed form (riccati.hpp), a few hundred flops instead of a dense stage's thousand.
+struct EulerJacobians {
+  double dt = 0.0;
+  double A_vx_theta = 0.0, A_vy_theta = 0.0;  // −dt (u1+u2) cosθ/m, −dt (u1+u2) sinθ/m
+  double B_vx = 0.0, B_vy = 0.0, B_omega = 0.0;  // −dt sinθ/m, dt cosθ/m, dt r/I
+
+  Jacobians dense() const {
+    Jacobians J{Mat6::Identity(), Mat62::Zero()};
+    J.A(kX, kVx) = J.A(kY, kVy) = J.A(kTheta, kOmega) = dt;
+    J.A(kVx, kTheta) = A_vx_theta;
+    J.A(kVy, kTheta) = A_vy_theta;
+    J.B.row(kVx).setConstant(B_vx);
+    J.B.row(kVy).setConstant(B_vy);
+    J.B(kOmega, 0) = B_omega;
+    J.B(kOmega, 1) = -B_omega;
+    return J;
+  }
+};
+
+// sinθ and cosθ of a state, which the step, its Jacobians and the next iteration all need.
+struct SinCos {
+  double s = 0.0, c = 1.0;
+};
+inline SinCos sincos_theta(const Vec6& z) { return {std::sin(z[kTheta]), std::cos(z[kTheta])}; }
+
 class PlanarQuadrotor {
  public:
   explicit PlanarQuadrotor(const ModelParams& params = {}) : p_(params) {}
@@ -75,6 +103,23 @@ class PlanarQuadrotor {
       rk4_jacobians(z, u, J.A, J.B);
     }
     return J;
+  }
+
+  // The Euler step and its structured Jacobians from a given sinθ, cosθ of z (iLQR computes
+  // them once per stage in the rollout and reuses them in the backward pass).
+  bool is_euler() const { return p_.integrator == Integrator::euler; }
+  // Same operations, in the same order, as step() and linearize(): the results are bit-identical.
+  Vec6 euler_step(const Vec6& z, const Vec2& u, SinCos sc) const {
+    const double thrust = u[0] + u[1];
+    Vec6 dz;
+    dz << z[kVx], -thrust * sc.s / p_.mass, z[kVy], thrust * sc.c / p_.mass - p_.gravity, z[kOmega],
+        p_.arm * (u[0] - u[1]) / p_.inertia;
+    return z + p_.dt * dz;
+  }
+  EulerJacobians euler_jacobians(const Vec2& u, SinCos sc) const {
+    const double h = p_.dt, thrust = u[0] + u[1];
+    return {h * 1.0, h * (-thrust * sc.c / p_.mass), h * (-thrust * sc.s / p_.mass), h * (-sc.s / p_.mass),
+            h * (sc.c / p_.mass), h * (p_.arm / p_.inertia)};
   }
 
   // u* = mg/2 per rotor (§1.2; ERRATA: not mg).

@@ -7,6 +7,7 @@
 #include <span>
 
 #include "quadlab/box_qp.hpp"
+#include "quadlab/model.hpp"
 #include "quadlab/types.hpp"
 
 namespace quadlab {
@@ -36,38 +37,99 @@ struct SweepResult {
   double dV_quadratic = 0.0;  // Σ ½ kᵀQuu k
 };
 
-// One step back from V at n+1 to V at n (in place). mu is the Levenberg–Marquardt term added to
-// Quu. With `boxed`, k solves the box QP of Tassa et al. 2014 and K is zero on clamped controls;
-// k's incoming value warm-starts that QP.
-inline bool riccati_step(const LqStage& s, Value& V, double mu, bool boxed, Mat26& K, Vec2& k,
-                         SweepResult& acc) {
-  const Vec6 Vx_next = V.Vx + V.Vxx * s.c;
+// A stage of iLQR on the Euler quadrotor: the LqStage fields with A, B in structured form and no
+// defect (iLQR linearises about its own rollout, so c = 0).
+struct EulerLqStage {
+  EulerJacobians AB;
+  Vec6 q = Vec6::Zero();
+  Vec6 lz = Vec6::Zero();
+  Mat2 R = Mat2::Identity();
+  Vec2 lu = Vec2::Zero();
+  Vec2 du_min = Vec2::Constant(-INFINITY);
+  Vec2 du_max = Vec2::Constant(INFINITY);
+};
+
+// The dynamics part of the stage's Q-function, from V at n+1:
+//   Qxx = AᵀVxxA, Qxu = AᵀVxxB, Quu = BᵀVxxB, Qx = Aᵀv, Qu = Bᵀv,  v = Vx + Vxx c.
+struct QExpansion {
+  Mat6 Qxx;
+  Mat62 Qxu;
+  Mat2 Quu;
+  Vec6 Qx;
+  Vec2 Qu;
+};
+
+inline void expand(const LqStage& s, const Value& V, QExpansion& Q) {
+  const Vec6 v = V.Vx + V.Vxx * s.c;
   Mat6 VxxA;
   VxxA.noalias() = V.Vxx * s.A;
   Mat62 VxxB;
   VxxB.noalias() = V.Vxx * s.B;
-  Mat6 Qxx;
-  Qxx.noalias() = s.A.transpose() * VxxA;
-  Qxx.diagonal() += s.q;
-  Mat62 Qxu;  // = Quxᵀ = Aᵀ Vxx B; Eigen multiplies 6×6 by 6×2 far faster than 2×6 by 6×6
-  Qxu.noalias() = s.A.transpose() * VxxB;
-  const Mat26 Qux = Qxu.transpose();
-  Mat2 Quu = s.R;
-  Quu.noalias() += s.B.transpose() * VxxB;
-  Vec6 Qx = s.lz;
-  Qx.noalias() += s.A.transpose() * Vx_next;
-  Vec2 Qu = s.lu;
-  Qu.noalias() += s.B.transpose() * Vx_next;
+  Q.Qxx.noalias() = s.A.transpose() * VxxA;
+  Q.Qxu.noalias() = s.A.transpose() * VxxB;  // Eigen multiplies 6×6 by 6×2 far faster than 2×6 by 6×6
+  Q.Quu.noalias() = s.B.transpose() * VxxB;
+  Q.Qx.noalias() = s.A.transpose() * v;
+  Q.Qu.noalias() = s.B.transpose() * v;
+}
 
-  Mat2 Quu_reg = Quu;
+// Right-multiplication by the structured A adds scaled columns: (MA).col(j) = M.col(j) + Σᵢ A(i,j) M.col(i)
+// over the off-diagonal A(i,j). Columns ω, θ, vy, vx in that order, so every source column is unchanged.
+inline void times_A(const EulerJacobians& J, Mat6& M) {
+  M.col(kOmega) += J.dt * M.col(kTheta);
+  M.col(kTheta) += J.A_vx_theta * M.col(kVx) + J.A_vy_theta * M.col(kVy);
+  M.col(kVy) += J.dt * M.col(kY);
+  M.col(kVx) += J.dt * M.col(kX);
+}
+
+// Closed-form products for the Euler quadrotor (model.hpp, EulerJacobians). With B = [β + γ, β − γ],
+// β = B_vx e_vx + B_vy e_vy, γ = B_omega e_ω, every product with B is two sparse dot products.
+inline void expand(const EulerLqStage& s, const Value& V, QExpansion& Q) {
+  const EulerJacobians& J = s.AB;
+  const Mat6& P = V.Vxx;
+  Mat6 PA = P;
+  times_A(J, PA);
+  Q.Qxx = PA.transpose();  // = AᵀP, as P is symmetric
+  const Vec6 AtPb = J.B_vx * Q.Qxx.col(kVx) + J.B_vy * Q.Qxx.col(kVy);  // AᵀPβ
+  const Vec6 AtPg = J.B_omega * Q.Qxx.col(kOmega);                      // AᵀPγ
+  Q.Qxu.col(0) = AtPb + AtPg;
+  Q.Qxu.col(1) = AtPb - AtPg;
+  times_A(J, Q.Qxx);  // AᵀPA
+  const double bb = J.B_vx * (J.B_vx * P(kVx, kVx) + 2.0 * J.B_vy * P(kVx, kVy)) + J.B_vy * J.B_vy * P(kVy, kVy);
+  const double bg = J.B_omega * (J.B_vx * P(kVx, kOmega) + J.B_vy * P(kVy, kOmega));
+  const double gg = J.B_omega * J.B_omega * P(kOmega, kOmega);
+  Q.Quu << bb + 2.0 * bg + gg, bb - gg, bb - gg, bb - 2.0 * bg + gg;
+  const Vec6& v = V.Vx;  // Aᵀv: the transpose of times_A, on rows
+  Q.Qx = v;
+  Q.Qx[kOmega] += J.dt * v[kTheta];
+  Q.Qx[kTheta] += J.A_vx_theta * v[kVx] + J.A_vy_theta * v[kVy];
+  Q.Qx[kVy] += J.dt * v[kY];
+  Q.Qx[kVx] += J.dt * v[kX];
+  const double bv = J.B_vx * v[kVx] + J.B_vy * v[kVy], gv = J.B_omega * v[kOmega];
+  Q.Qu << bv + gv, bv - gv;
+}
+
+// One step back from V at n+1 to V at n (in place). mu is the Levenberg–Marquardt term added to
+// Quu. With `boxed`, k solves the box QP of Tassa et al. 2014 and K is zero on clamped controls;
+// k's incoming value warm-starts that QP. Stage is LqStage (dense A, B) or EulerLqStage.
+template <class Stage>
+inline bool riccati_step(const Stage& s, Value& V, double mu, bool boxed, Mat26& K, Vec2& k, SweepResult& acc) {
+  QExpansion Q;
+  expand(s, V, Q);
+  Q.Qxx.diagonal() += s.q;
+  Q.Quu += s.R;
+  Q.Qx += s.lz;
+  Q.Qu += s.lu;
+  const Mat26 Qux = Q.Qxu.transpose();
+
+  Mat2 Quu_reg = Q.Quu;
   Quu_reg.diagonal().array() += mu;
   if (!boxed) {
     Mat2 S_inv;
     if (!spd_inverse(Quu_reg, S_inv)) return false;
-    k.noalias() = -S_inv * Qu;
+    k.noalias() = -S_inv * Q.Qu;
     K.noalias() = -S_inv * Qux;
   } else {
-    const BoxQpResult qp = box_qp(Quu_reg, Qu, s.du_min, s.du_max, k);
+    const BoxQpResult qp = box_qp(Quu_reg, Q.Qu, s.du_min, s.du_max, k);
     if (!qp.ok) return false;
     k = qp.x;
     Mat2 S_inv;
@@ -82,34 +144,39 @@ inline bool riccati_step(const LqStage& s, Value& V, double mu, bool boxed, Mat2
 
   // Value update. With S = Quu + μI the gain solves S k = −Qu, S K = −Qux (on the free rows;
   // zero rows where clamped), so Tassa's Qx + KᵀQuu k + KᵀQu + Quxᵀk reduces exactly to
-  // Qx + Quxᵀk − μKᵀk, and likewise Vxx = Qxx + QuxᵀK − μKᵀK: three fewer products per stage.
-  V.Vx = Qx;
-  V.Vx.noalias() += Qux.transpose() * k;
-  V.Vxx = Qxx;
-  V.Vxx.noalias() += Qux.transpose() * K;
-  if (mu != 0.0) {
-    V.Vx.noalias() -= mu * (K.transpose() * k);
-    V.Vxx.noalias() -= mu * (K.transpose() * K);
-  }
+  // Qx + (Qux − μK)ᵀk, and likewise Vxx = Qxx + (Qux − μK)ᵀK: one 6×2·2×6 product per stage.
+  const Mat26 W = Qux - mu * K;
+  V.Vx = Q.Qx;
+  V.Vx.noalias() += W.transpose() * k;
+  V.Vxx = Q.Qxx;
+  V.Vxx.noalias() += W.transpose() * K;
   V.Vxx = 0.5 * (V.Vxx + V.Vxx.transpose()).eval();  // keep it symmetric against round-off
-  acc.dV_linear += k.dot(Qu);
-  acc.dV_quadratic += 0.5 * k.dot(Quu * k);
+  acc.dV_linear += k.dot(Q.Qu);
+  acc.dV_quadratic += 0.5 * k.dot(Q.Quu * k);
   return true;
 }
 
 // The full sweep from the terminal value V_N back to stage 0, filling K[n], k[n] for n < N.
-inline SweepResult riccati_sweep(std::span<const LqStage> stages, const Value& V_N, double mu, bool boxed,
+// stage_at(n) returns stage n (an LqStage from an array, or an EulerLqStage built on the fly).
+template <class StageAt>
+inline SweepResult riccati_sweep(int N, StageAt&& stage_at, const Value& V_N, double mu, bool boxed,
                                  std::span<Mat26> K, std::span<Vec2> k) {
   SweepResult result;
   Value V = V_N;
-  for (int n = static_cast<int>(stages.size()) - 1; n >= 0; --n) {
-    if (!riccati_step(stages[n], V, mu, boxed, K[n], k[n], result)) {
+  for (int n = N - 1; n >= 0; --n) {
+    if (!riccati_step(stage_at(n), V, mu, boxed, K[n], k[n], result)) {
       result.ok = false;
       result.failed_stage = n;
       return result;
     }
   }
   return result;
+}
+
+inline SweepResult riccati_sweep(std::span<const LqStage> stages, const Value& V_N, double mu, bool boxed,
+                                 std::span<Mat26> K, std::span<Vec2> k) {
+  return riccati_sweep(
+      static_cast<int>(stages.size()), [&](int n) -> const LqStage& { return stages[n]; }, V_N, mu, boxed, K, k);
 }
 
 }  // namespace quadlab
