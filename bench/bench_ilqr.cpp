@@ -27,9 +27,14 @@ void solve(benchmark::State& state, const char* name, InitialControls init, bool
     iterations = sol.iterations;
     benchmark::DoNotOptimize(sol.cost);
   }
+  // Inverted rates print as times with their own unit (e.g. "240.1us"): time per solver
+  // iteration, and per stage and iteration (N stages in each).
+  const double stages = static_cast<double>(problem.horizon());
   state.counters["iterations"] = iterations;
-  state.counters["ms_per_iteration"] = benchmark::Counter(
-      1e3 * iterations, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["time_per_iteration"] = benchmark::Counter(
+      iterations, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["time_per_stage_iteration"] = benchmark::Counter(
+      iterations * stages, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
 void BM_IlqrVerticalFromHover(benchmark::State& s) { solve(s, "vertical", InitialControls::hover, false); }
