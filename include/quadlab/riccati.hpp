@@ -150,7 +150,8 @@ inline bool riccati_step(const Stage& s, Value& V, double mu, bool boxed, Mat26&
   V.Vx.noalias() += W.transpose() * k;
   V.Vxx = Q.Qxx;
   V.Vxx.noalias() += W.transpose() * K;
-  V.Vxx = 0.5 * (V.Vxx + V.Vxx.transpose()).eval();  // keep it symmetric against round-off
+  // Keep it symmetric against round-off: mirror the lower triangle (a copy, no arithmetic).
+  V.Vxx.template triangularView<Eigen::StrictlyUpper>() = V.Vxx.transpose();
   acc.dV_linear += k.dot(Q.Qu);
   acc.dV_quadratic += 0.5 * k.dot(Q.Quu * k);
   return true;

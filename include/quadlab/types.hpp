@@ -18,7 +18,8 @@ inline bool spd_inverse(const Mat2& S, Mat2& S_inv) {
   const double a = S(0, 0), b = 0.5 * (S(0, 1) + S(1, 0)), d = S(1, 1);
   const double det = a * d - b * b;
   if (!(a > 0.0) || !(det > 0.0)) return false;
-  S_inv << d / det, -b / det, -b / det, a / det;
+  const double inv_det = 1.0 / det;  // one division: it sits on the Riccati sweep's critical path
+  S_inv << d * inv_det, -b * inv_det, -b * inv_det, a * inv_det;
   return true;
 }
 
