@@ -1,4 +1,5 @@
-// iLQR: exact on a linear-quadratic problem, monotone, and the study's two tasks.
+// iLQR: exact on a linear-quadratic problem, its predicted decreases, the closed-form path against
+// the dense one, and the study's two tasks.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,7 +24,9 @@ struct LinearModel {
   Jacobians linearize(const Vec6&, const Vec2&) const { return {A, B}; }
 };
 
-TEST(Ilqr, LinearQuadraticProblemIsSolvedInOneStepAndEqualsTvlqr) {
+// TV-LQR runs the same riccati_sweep as iLQR here, so this checks the iteration logic, not the
+// sweep; test_tvlqr.cpp checks the sweep against a dense KKT solve.
+TEST(Ilqr, LinearQuadraticProblemIsSolvedInOneStepAndEqualsTvlqrOnTheSameSweep) {
   const Spec spec = *scenario_spec("vertical");
   const PlanarQuadrotor quad(spec.model);
   const Jacobians J = quad.linearize(Vec6::Zero(), quad.hover());
@@ -48,16 +51,47 @@ TEST(Ilqr, LinearQuadraticProblemIsSolvedInOneStepAndEqualsTvlqr) {
   EXPECT_LT(max_du, 1e-6);
 }
 
-TEST(Ilqr, NoAcceptedIterationRaisesTheCost) {
+// The log holds accepted steps only, so "the cost never rises" cannot fail. What can: each step's
+// actual decrease against the decrease its backward pass predicted, −α(ΣkᵀQu + α Σ½kᵀQuu k).
+// The Gauss–Newton model is not exact, but a wrong prediction (sign, a factor) leaves this band.
+TEST(Ilqr, EveryAcceptedStepRealisesItsPredictedDecrease) {
   for (const char* name : {"vertical", "flip"}) {
     for (const InitialControls init : {InitialControls::hover, InitialControls::zeros}) {
       Spec spec = *scenario_spec(name);
       spec.controller.initial_controls = init;
       const Plan plan = make_plan(spec, spec.initial_state);
-      ASSERT_GE(plan.solver.log.size(), 2u);
-      for (std::size_t i = 1; i < plan.solver.log.size(); ++i)
-        EXPECT_LE(plan.solver.log[i].cost, plan.solver.log[i - 1].cost) << name << " iteration " << i;
+      const std::vector<IterationInfo>& log = plan.solver.log;
+      ASSERT_GE(log.size(), 3u);
+      for (std::size_t i = 1; i < log.size(); ++i) {
+        if (log[i].alpha == 0.0) continue;  // the final "nothing left to gain" line
+        const double actual = log[i - 1].cost - log[i].cost;
+        ASSERT_GT(log[i].expected_decrease, 0.0) << name << " iteration " << i;
+        const double ratio = actual / log[i].expected_decrease;
+        EXPECT_GT(ratio, 0.0) << name << " iteration " << i;
+        EXPECT_LT(ratio, 2.5) << name << " iteration " << i;
+      }
     }
+  }
+}
+
+// Today's converged costs of the study's tasks (from hover; free and with thrust in [0, 10]):
+// solver changes must not make a plan worse by more than 1e-6 relative.
+TEST(Ilqr, ConvergedCostsOfTheStudysTasksArePinned) {
+  struct Case {
+    const char* name;
+    bool limited;
+    double cost;
+  };
+  for (const Case& c : {Case{"vertical", false, 1.843794903165e+04}, Case{"vertical", true, 1.904183351525e+04},
+                        Case{"flip", false, 1.734617885406e+04}, Case{"flip", true, 2.278943430609e+04}}) {
+    Spec spec = *scenario_spec(c.name);
+    if (c.limited) {
+      spec.controller.u_min = Vec2::Zero();
+      spec.controller.u_max = Vec2::Constant(10.0);
+    }
+    const Plan plan = make_plan(spec, spec.initial_state);
+    EXPECT_EQ(plan.solver.status, SolveStatus::converged) << c.name;
+    EXPECT_LT(plan.solver.cost, c.cost * (1.0 + 1e-6)) << c.name << (c.limited ? " limited" : "");
   }
 }
 
@@ -78,7 +112,8 @@ TEST(Ilqr, FlipEndsUprightAtThreeZero) {
   EXPECT_LT(std::hypot(zN[kX] - 3.0, zN[kY]), 0.05);
 }
 
-// From zeros (the study's start) and from hover, the flip converges to the same plan.
+// From zeros (the study's start) and from hover, the flip converges to the same plan: the same
+// trajectory and controls, not only the same cost (they differ by ~6e-3 in z, ~2e-2 N in u).
 TEST(Ilqr, FlipFromZerosFindsTheSamePlanAsFromHover) {
   Spec spec = *scenario_spec("flip");
   const Plan hover = make_plan(spec, spec.initial_state);
@@ -86,6 +121,42 @@ TEST(Ilqr, FlipFromZerosFindsTheSamePlanAsFromHover) {
   const Plan zeros = make_plan(spec, spec.initial_state);
   EXPECT_LT(hover.solver.iterations, zeros.solver.iterations);
   EXPECT_NEAR(hover.solver.cost, zeros.solver.cost, 1e-3 * hover.solver.cost);
+  ASSERT_EQ(hover.z.size(), zeros.z.size());
+  double dz = 0.0, du = 0.0;
+  for (std::size_t n = 0; n < hover.z.size(); ++n) dz = std::max(dz, (hover.z[n] - zeros.z[n]).cwiseAbs().maxCoeff());
+  for (std::size_t n = 0; n < hover.u.size(); ++n) du = std::max(du, (hover.u[n] - zeros.u[n]).cwiseAbs().maxCoeff());
+  EXPECT_LT(dz, 0.02);
+  EXPECT_LT(du, 0.05);
+}
+
+// The closed-form Euler path (EulerLqStage, sinθ/cosθ reused) against the dense path it replaced:
+// a wrapper that hides euler_step/euler_jacobians sends the same model down the dense LqStage
+// sweep, whose A and B test_model.cpp checks against finite differences.
+struct DenseOnly {
+  PlanarQuadrotor m;
+  Vec6 step(const Vec6& z, const Vec2& u) const { return m.step(z, u); }
+  Jacobians linearize(const Vec6& z, const Vec2& u) const { return m.linearize(z, u); }
+};
+
+TEST(Ilqr, ClosedFormEulerPathEqualsTheDensePath) {
+  for (const bool limited : {false, true}) {
+    Spec spec = *scenario_spec("flip");
+    if (limited) {
+      spec.controller.u_min = Vec2::Zero();
+      spec.controller.u_max = Vec2::Constant(10.0);
+    }
+    const Problem p = make_problem(spec, spec.initial_state);
+    const std::vector<Vec2> u0(p.horizon(), p.u_ref);
+    IlqrSolver fast{PlanarQuadrotor(spec.model)};
+    IlqrSolver dense{DenseOnly{PlanarQuadrotor(spec.model)}};
+    const Solution& a = fast.solve(p, u0);
+    const Solution& b = dense.solve(p, u0);
+    EXPECT_EQ(a.iterations, b.iterations);
+    EXPECT_NEAR(a.cost, b.cost, 1e-9 * b.cost);
+    double du = 0.0;
+    for (int n = 0; n < p.horizon(); ++n) du = std::max(du, (a.u[n] - b.u[n]).cwiseAbs().maxCoeff());
+    EXPECT_LT(du, 1e-6) << (limited ? "limited" : "free");
+  }
 }
 
 TEST(Ilqr, FlipWithThrustLimitsStaysInTheBoxAndStillFlips) {

@@ -44,6 +44,7 @@ struct IterationInfo {
   double alpha = 0.0;           // accepted step (0 for the initial guess)
   double regularization = 0.0;  // μ used in the backward pass
   double ms = 0.0;              // wall time since the solve started
+  double expected_decrease = 0.0;  // the quadratic model's predicted J decrease at alpha (0 for iteration 0)
 };
 
 // Called after the initial rollout and after every iteration; return false to cancel the solve.
@@ -142,7 +143,8 @@ class IlqrSolver {
       } else {
         decreaseRegularization();
       }
-      if (!report({sol_.iterations, sol_.cost, alpha, mu_, elapsed_ms()}, callback))
+      const double predicted = -alpha * (sweep.dV_linear + alpha * sweep.dV_quadratic);
+      if (!report({sol_.iterations, sol_.cost, alpha, mu_, elapsed_ms(), predicted}, callback))
         return finish(SolveStatus::cancelled, elapsed_ms());
       if (stoppingCriteria(relative_decrease)) return finish(SolveStatus::converged, elapsed_ms());
     }
