@@ -1,5 +1,6 @@
-// "No allocation inside an iteration": count operator new between the first and the last
-// iteration callback of a flip solve.
+// "No allocation inside an iteration": count every operator new (plain and std::align_val_t,
+// single and array) over a whole flip solve, iteration 0 included, once the workspace is reserved;
+// and over a second solve on the same solver (a warm workspace, as a live session keeps one).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -11,21 +12,34 @@
 
 namespace {
 std::atomic<long> g_allocations{0};
-}
 
-void* operator new(std::size_t n) {
+void* counted(std::size_t n, std::size_t align) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
+  n = n ? n : 1;
+  void* p = align > alignof(std::max_align_t) ? std::aligned_alloc(align, (n + align - 1) / align * align) : std::malloc(n);
+  if (!p) throw std::bad_alloc();
+  return p;
 }
+}  // namespace
+
+void* operator new(std::size_t n) { return counted(n, 0); }
+void* operator new[](std::size_t n) { return counted(n, 0); }
+void* operator new(std::size_t n, std::align_val_t a) { return counted(n, static_cast<std::size_t>(a)); }
+void* operator new[](std::size_t n, std::align_val_t a) { return counted(n, static_cast<std::size_t>(a)); }
 void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
 
 namespace {
 
 using namespace quadlab;
 
-TEST(IlqrAllocation, IterationsDoNotAllocate) {
+TEST(IlqrAllocation, ASolveWithAReservedWorkspaceDoesNotAllocate) {
   for (const bool limited : {false, true}) {
     Spec spec = *scenario_spec("flip");
     if (limited) {
@@ -35,19 +49,33 @@ TEST(IlqrAllocation, IterationsDoNotAllocate) {
     const Problem p = make_problem(spec, spec.initial_state);
     const std::vector<Vec2> u0(p.horizon(), p.u_ref);
     IlqrSolver solver{PlanarQuadrotor(spec.model)};
-    long at_first = -1, at_last = -1;
+    solver.reserve(p.horizon());
     int iterations = 0;
     const IterationCallback cb = [&](const IterationInfo& info) {
-      if (info.iteration == 1) at_first = g_allocations.load();
-      at_last = g_allocations.load();
       iterations = info.iteration;
       return true;
     };
-    const Solution& sol = solver.solve(p, u0, cb);
-    ASSERT_GT(iterations, 5);
-    EXPECT_EQ(sol.status, SolveStatus::converged);
-    EXPECT_EQ(at_last - at_first, 0) << (limited ? "limited" : "free");
+    for (const char* run : {"first solve", "second solve"}) {
+      const long before = g_allocations.load();
+      const Solution& sol = solver.solve(p, u0, cb);
+      const long allocated = g_allocations.load() - before;
+      ASSERT_GT(iterations, 5);
+      EXPECT_EQ(sol.status, SolveStatus::converged);
+      EXPECT_EQ(allocated, 0) << (limited ? "limited, " : "free, ") << run;
+    }
   }
+}
+
+// The counter itself counts: an aligned Eigen-sized allocation and a plain one both register.
+TEST(IlqrAllocation, TheCounterSeesPlainAndAlignedNew) {
+  struct alignas(64) Wide {
+    double d[8];
+  };
+  const long before = g_allocations.load();
+  delete new Mat6;
+  delete new Wide;  // over-aligned: operator new(std::size_t, std::align_val_t)
+  const std::vector<int> v(3);
+  EXPECT_EQ(g_allocations.load() - before, 3);
 }
 
 }  // namespace
