@@ -67,6 +67,19 @@ TEST(Model, EulerStepIsTheStudysEquations) {
   EXPECT_LT((m.step(z, u) - expected).cwiseAbs().maxCoeff(), 1e-15);
 }
 
+// The iLQR fast path's step and structured Jacobians are the same numbers as step() and linearize().
+TEST(Model, EulerFastPathIsBitIdenticalToStepAndLinearize) {
+  const PlanarQuadrotor m;
+  Vec6 z;
+  z << 0.3, -1.2, 2.0, 0.7, 2.5, -0.4;
+  const Vec2 u(3.1, 1.7);
+  const SinCos sc = sincos_theta(z);
+  EXPECT_EQ(m.euler_step(z, u, sc), m.step(z, u));
+  const Jacobians dense = m.euler_jacobians(u, sc).dense(), J = m.linearize(z, u);
+  EXPECT_EQ(dense.A, J.A);
+  EXPECT_EQ(dense.B, J.B);
+}
+
 TEST(Model, LargerU1TurnsCounterClockwise) {
   const PlanarQuadrotor m;
   EXPECT_GT(m.f(Vec6::Zero(), Vec2(3.0, 2.0))[kOmega], 0.0);
