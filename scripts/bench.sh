@@ -4,4 +4,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DQUADLAB_BUILD_BENCH=ON >/dev/null
 cmake --build build -j"$(nproc)" --target quadlab_bench
+# The machine is shared: print its load before and after, and read CPU time when it is high.
+echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"
 build/bench/quadlab_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true "$@"
+echo "load average after: $(cut -d' ' -f1-3 /proc/loadavg)"
