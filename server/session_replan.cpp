@@ -52,16 +52,16 @@ std::shared_ptr<FlightPlan> plan_flight(std::shared_ptr<const Spec> spec, std::u
 
 void Session::edit(const nlohmann::json* spec_patch, std::optional<double> speed) {
   std::lock_guard serial(edit_mutex_);
-  std::shared_ptr<const Spec> merged;
-  if (spec_patch != nullptr) {
-    std::shared_ptr<const Spec> base;
-    {
-      std::lock_guard lock(mutex_);
-      base = spec_;
-    }
-    // Outside the lock (it validates the whole spec); edit_mutex_ keeps base the newest spec.
-    merged = std::make_shared<const Spec>(merge_spec(*base, *spec_patch));
+  std::shared_ptr<const Spec> merged, base;
+  double flying_speed = 0.0;
+  {
+    std::lock_guard lock(mutex_);
+    base = spec_;
+    flying_speed = speed_;
   }
+  // Outside the lock (it validates the whole spec); edit_mutex_ keeps base the newest spec.
+  if (spec_patch != nullptr) merged = std::make_shared<const Spec>(merge_spec(*base, *spec_patch));
+  validate_live((merged ? *merged : *base).model, speed.value_or(flying_speed));
   std::lock_guard lock(mutex_);
   if (stopping_) throw ApiError(404, "not_found", "the session is closed");
   ++revision_;

@@ -92,6 +92,7 @@ void register_session_routes(httplib::Server& server, SessionManager& sessions, 
     if (!spec_json.is_object()) throw invalid_field("spec", "must be a JSON object");
     const Spec spec = merged_or_throw([&] { return spec_from_json(spec_json); });
     const double speed = body.contains("speed") ? read_speed(body["speed"]) : 1.0;
+    validate_live(spec.model, speed, "spec.model");
     std::shared_ptr<Session> s;
     const SolveGate::Slot slot(solves);  // the first plan is solved here, on the request's worker
     if (!slot.ok()) {

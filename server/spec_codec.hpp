@@ -35,6 +35,12 @@ nlohmann::json model_to_json(const ModelParams& model);
 ModelParams model_from_json(const nlohmann::json& partial, const std::string& path = "model");
 void validate_model(const ModelParams& model, const std::string& path = "model");
 
+// A live session flies speed / dt steps per wall second on its own thread; past this many it
+// could not keep up (and dt = 5e-324 would never leave step 0).
+inline constexpr double kMaxLiveStepsPerSecond = 20000;
+// 422 on model.dt (named under `path`) when `model` cannot be flown live at `speed`.
+void validate_live(const ModelParams& model, double speed, const std::string& path = "model");
+
 inline constexpr int kMaxHorizon = 100000;
 // iLQR work cap, in steps × iterations: horizon × max_iterations above this is a 422 on
 // controller.max_iterations, so no request holds a core for long. The worst accepted request, a

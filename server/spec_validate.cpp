@@ -1,6 +1,7 @@
 // The one validator of a complete spec, shared by the CLI, POST /api/runs and the live sessions.
 // It names the first field at fault the way a client wrote it: "controller.schedule[2].Q[4]".
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "json_fields.hpp"
@@ -107,6 +108,14 @@ void validate_model(const ModelParams& m, const std::string& path) {
   require(m.gravity >= 0.0, member(path, "gravity"), "must be ≥ 0 (m/s²)");
   require(m.integrator == Integrator::euler || m.integrator == Integrator::rk4, member(path, "integrator"),
           "must be euler or rk4");
+}
+
+void validate_live(const ModelParams& m, double speed, const std::string& path) {
+  if (speed / m.dt <= kMaxLiveStepsPerSecond) return;
+  char message[128];
+  std::snprintf(message, sizeof message, "must be at least %g s for a live session at speed %g (%g steps per second at most)",
+                speed / kMaxLiveStepsPerSecond, speed, kMaxLiveStepsPerSecond);
+  throw invalid_field(member(path, "dt"), message);
 }
 
 void validate(const Spec& s) {

@@ -40,5 +40,22 @@ TEST_F(ServerTest, ScheduleIsAtMost100Segments) {
   EXPECT_EQ(res->status, 200) << res->body.substr(0, 300);
 }
 
+// A live session steps speed/dt times per wall second: a dt it cannot fly in real time is refused
+// (before: dt = 1e-9 took a whole core and its GET 8 s; dt = 5e-324 never left step 0).
+TEST_F(ServerTest, LiveSessionsRefuseADtTheyCannotFlyInRealTime) {
+  for (const double dt : {1e-9, 5e-324, 4e-5})
+    expect_error(post_json(cli_, "/api/sessions", {{"spec", {{"model", {{"dt", dt}}}}}}), 422, "invalid_field",
+                 "spec.model.dt");
+  const json view = create_session(cli_, {{"model", {{"dt", 1e-4}}}});  // 10000 steps/s at speed 1
+  ASSERT_TRUE(view.is_object());
+  const std::string id = view["id"];
+  expect_error(patch_json(cli_, id, {{"speed", 10}}), 422, "invalid_field", "spec.model.dt");
+  expect_error(patch_json(cli_, id, {{"spec", {{"model", {{"dt", 1e-5}}}}}}), 422, "invalid_field", "spec.model.dt");
+  EXPECT_EQ(get_view(cli_, id)["speed"], 1.0);  // nothing changed
+  const auto ok = post_json(cli_, "/api/runs", {{"horizon", 10}, {"model", {{"dt", 1e-9}}}});  // a whole run may
+  ASSERT_TRUE(ok);
+  EXPECT_EQ(ok->status, 200);
+}
+
 }  // namespace
 }  // namespace quadlab::test
