@@ -169,7 +169,10 @@ class ConnectionPool final : public httplib::TaskQueue {
 GuardedServer::GuardedServer(int threads, ConnectionLimits limits) : threads_(threads), limits_(limits) {
   new_task_queue = [this] { return new ConnectionPool(*this, threads_); };
   httplib::Server::set_logger([this](const httplib::Request& req, const httplib::Response& res) {
-    if (current_connection != nullptr && res.get_header_value("Connection") == "close")
+    // After a request that could not be read (400, 413, 414) the rest of the stream cannot be
+    // trusted to start a request either.
+    const bool unreadable = res.status == 400 || res.status == 413 || res.status == 414;
+    if (current_connection != nullptr && (unreadable || res.get_header_value("Connection") == "close"))
       current_connection->close_after = true;
     if (access_log_) access_log_(req, res);
   });

@@ -32,6 +32,7 @@ class HardeningTest : public ::testing::Test {
     c.sessions.max_sessions = 4;
     c.connections.request_timeout = 400ms;
     c.connections.linger = 200ms;
+    c.connections.keep_alive_timeout = 30s;  // a close seen in these tests is never the idle one
     return c;
   }
   TestServer server_{config()};
@@ -96,6 +97,17 @@ TEST_F(HardeningTest, AmbiguousFramingIs400) {
     EXPECT_TRUE(s.read_until_closed(3s));
     EXPECT_EQ(s.status(), 400) << request << "\n→ " << s.received();
     EXPECT_NE(s.received().find("\"bad_request\""), std::string::npos) << s.received();
+  }
+}
+
+// After a request that could not be read the connection is closed at once: what follows on it
+// cannot be trusted to start a request (before: kept open until the keep-alive timeout).
+TEST_F(HardeningTest, UnreadableRequestsCloseTheConnection) {
+  for (const char* request : {"NOT A REQUEST\r\n\r\n", "GET / HTTP/9.9\r\n\r\n", "\r\n\r\n"}) {
+    RawSocket s(server_.port());
+    s.send(request);
+    EXPECT_TRUE(s.read_until_closed(3s)) << request;
+    EXPECT_EQ(s.status(), 400) << s.received();
   }
 }
 
