@@ -8,6 +8,7 @@
 #include "quadlab/ilqr.hpp"
 #include "quadlab/plan.hpp"
 #include "quadlab/run.hpp"
+#include "flip_problem.hpp"
 #include "quadlab/scenarios.hpp"
 #include "quadlab/tvlqr.hpp"
 
@@ -140,13 +141,7 @@ struct DenseOnly {
 
 TEST(Ilqr, ClosedFormEulerPathEqualsTheDensePath) {
   for (const bool limited : {false, true}) {
-    Spec spec = *scenario_spec("flip");
-    if (limited) {
-      spec.controller.u_min = Vec2::Zero();
-      spec.controller.u_max = Vec2::Constant(10.0);
-    }
-    const Problem p = make_problem(spec, spec.initial_state);
-    const std::vector<Vec2> u0(p.horizon(), p.u_ref);
+    const auto [spec, p, u0] = test::flip_problem(limited);
     IlqrSolver fast{PlanarQuadrotor(spec.model)};
     IlqrSolver dense{DenseOnly{PlanarQuadrotor(spec.model)}};
     const Solution& a = fast.solve(p, u0);

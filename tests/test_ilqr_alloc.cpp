@@ -8,6 +8,7 @@
 #include <new>
 
 #include "quadlab/ilqr.hpp"
+#include "flip_problem.hpp"
 #include "quadlab/scenarios.hpp"
 
 namespace {
@@ -41,13 +42,7 @@ using namespace quadlab;
 
 TEST(IlqrAllocation, ASolveWithAReservedWorkspaceDoesNotAllocate) {
   for (const bool limited : {false, true}) {
-    Spec spec = *scenario_spec("flip");
-    if (limited) {
-      spec.controller.u_min = Vec2::Zero();
-      spec.controller.u_max = Vec2::Constant(10.0);
-    }
-    const Problem p = make_problem(spec, spec.initial_state);
-    const std::vector<Vec2> u0(p.horizon(), p.u_ref);
+    const auto [spec, p, u0] = test::flip_problem(limited);
     IlqrSolver solver{PlanarQuadrotor(spec.model)};
     solver.reserve(p.horizon());
     int iterations = 0;

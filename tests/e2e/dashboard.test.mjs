@@ -1,37 +1,19 @@
 // The dashboard against the real server in real Chromium: pixels, edits, links. The stream on the
 // wire (reconnects, exports, resets) is stream.test.mjs.
-import { after, before, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
-  PNG, clickButton, clickSlider, controller, debug, launchBrowser, openDashboard, screenshotPath,
-  selectOption, sessionView, setCheckbox, sleep, startServer, waitForRun,
+  PNG, clickButton, clickSlider, controller, debug, screenshotPath,
+  selectOption, sessionView, setCheckbox, sleep, waitForRun, inTab, useServerAndBrowser,
 } from './harness.mjs';
 import { COLOURS, angleDiff, colourExtent, columnCount, drawnAngle, matches } from './pixels.mjs';
 
 const TWO_PI = 2 * Math.PI;
-let server;
-let browser;
+const env = useServerAndBrowser();
 
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
-
-/** Opens a fresh tab per test (one EventSource each) and closes it after `body`. */
-async function withPage(hash, body, { base = server.url, expectedErrors } = {}) {
-  const page = await openDashboard(browser.context, `${base}/${hash}`, { expectedErrors });
-  try {
-    await body(page);
-    assert.deepEqual(page.problems, [], 'console errors or uncaught exceptions');
-  } finally {
-    await page.close();
-  }
-}
+/** A fresh tab per test (one EventSource each). */
+const withPage = (hash, body, { base = env.server.url, expectedErrors } = {}) =>
+  inTab(env.browser, `${base}/${hash}`, body, { expectedErrors });
 
 const lastState = (page) => debug(page, () => window.__quadlab.log.last);
 
@@ -111,7 +93,7 @@ describe('quadlab dashboard', () => {
       await clickSlider(page, 'Q x', 0.9);
       await page.waitForFunction((rev) => window.__quadlab.app.plan.revision > rev, old.revision, { timeout: 10_000 });
       const plan = await debug(page, () => window.__quadlab.app.plan);
-      const view = await sessionView(server.url, page);
+      const view = await sessionView(env.server.url, page);
       const shownQx = await debug(page, () => 10 ** window.__quadlab.params.q0);
       assert.ok(Math.abs(view.spec.controller.Q[0] - shownQx) / shownQx < 0.01, `server Qx ${view.spec.controller.Q[0]} vs slider ${shownQx}`);
       assert.ok(view.spec.controller.Q[0] > 100, 'Q x moved up the log scale');
@@ -149,7 +131,7 @@ describe('quadlab dashboard', () => {
       const wanted = await debug(page, () => Number((10 ** window.__quadlab.params.q4).toPrecision(3)));
       await page.waitForFunction(() => window.__quadlab.app.overrides.controller?.Q, null, { timeout: 5000 });
       await sleep(1000);
-      const view = await sessionView(server.url, page);
+      const view = await sessionView(env.server.url, page);
       console.log(`slider drag: ${patches} PATCHes for 31 slider positions`);
       assert.equal(maxInFlight, 1, 'PATCHes overlap');
       assert.ok(patches >= 1, 'the drag sent its edits');
@@ -197,7 +179,7 @@ describe('quadlab dashboard', () => {
       await page.waitForFunction((rev) => window.__quadlab.app.plan.revision > rev, plan.revision, { timeout: 30_000 });
       const after = await debug(page, () => ({ events: window.__quadlab.app.metrics.solverEvents, plan: window.__quadlab.app.plan }));
       assert.ok(after.events > events, 'solver events arrived during the re-solve');
-      const view = await sessionView(server.url, page);
+      const view = await sessionView(env.server.url, page);
       assert.ok(view.spec.controller.schedule[0].Q[4] > 10, `segment 1 Q θ = ${view.spec.controller.schedule[0].Q[4]}`);
       await sleep(1500);
       await page.screenshot({ path: screenshotPath('flip') });
@@ -208,7 +190,7 @@ describe('quadlab dashboard', () => {
     await withPage('#scenario=hover', async (page) => {
       await setCheckbox(page, 'Disturbance', true);
       await page.waitForFunction(() => window.__quadlab.app.overrides.disturbance?.enabled === true, null, { timeout: 5000 });
-      const view = await sessionView(server.url, page);
+      const view = await sessionView(env.server.url, page);
       assert.equal(view.spec.disturbance.enabled, true);
       const period = view.spec.disturbance.period_steps;
       const from = (await lastState(page)).n;
@@ -264,11 +246,11 @@ describe('quadlab dashboard', () => {
       }, null, { timeout: 10_000 });
       await sleep(300); // the last PATCH's answer rewrites the URL
       link = page.url();
-      original = await sessionView(server.url, page);
+      original = await sessionView(env.server.url, page);
     });
     assert.match(link, /#.*scenario=hover/);
-    await withPage(link.slice(server.url.length + 1), async (page) => {
-      const copy = await sessionView(server.url, page);
+    await withPage(link.slice(env.server.url.length + 1), async (page) => {
+      const copy = await sessionView(env.server.url, page);
       assert.notEqual(copy.id, original.id, 'a new session');
       for (const key of ['controller', 'disturbance', 'reference', 'initial_state']) {
         assert.deepEqual(copy.spec[key], original.spec[key], key);
@@ -287,7 +269,7 @@ describe('quadlab dashboard', () => {
       const text = await toast.textContent();
       assert.match(text, /invalid_field/, text);
       assert.match(text, /R/, 'names the field');
-      const view = await sessionView(server.url, page);
+      const view = await sessionView(env.server.url, page);
       assert.ok(view.spec.controller.R.every((r) => r > 0), 'running on the defaults');
       await page.screenshot({ path: screenshotPath('error-toast') });
     }, { expectedErrors: [/status of 422/] });

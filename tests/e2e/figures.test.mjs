@@ -1,30 +1,19 @@
 // Figures of the dashboard, measured against the real server and printed (not asserted as
 // timings): frame rate while streaming, slider-to-plan delay, load time, bundle size. Also makes
 // the screenshot the README shows (docs/dashboard.png, with QUADLAB_UPDATE_DOCS=1).
-import { after, before, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
 import zlib from 'node:zlib';
 import {
-  PNG, REPO, WEB_ROOT, clickSlider, debug, launchBrowser, openDashboard, report, screenshotPath, selectOption,
-  sleep, startServer, waitForRun,
+  PNG, REPO, WEB_ROOT, clickSlider, debug, openDashboard, report, screenshotPath, selectOption,
+  sleep, waitForRun, useServerAndBrowser,
 } from './harness.mjs';
 import { COLOURS, colourExtent, matches } from './pixels.mjs';
 
-let server;
-let browser;
-
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
+const env = useServerAndBrowser();
 
 const median = (xs) => [...xs].sort((a, b) => a - b)[xs.length >> 1];
 
@@ -59,7 +48,7 @@ describe('dashboard figures', () => {
   });
 
   test('page load and frame rate while streaming', async () => {
-    const page = await openDashboard(browser.context, `${server.url}/#scenario=circle`);
+    const page = await openDashboard(env.browser.context, `${env.server.url}/#scenario=circle`);
     try {
       const load = await debug(page, () => {
         const nav = performance.getEntriesByType('navigation')[0];
@@ -102,7 +91,7 @@ describe('dashboard figures', () => {
 
   for (const scenario of ['hover', 'circle', 'flip']) {
     test(`slider change → updated plan on screen: ${scenario}`, async () => {
-      const page = await openDashboard(browser.context, `${server.url}/#scenario=${scenario}`);
+      const page = await openDashboard(env.browser.context, `${env.server.url}/#scenario=${scenario}`);
       try {
         const delays = await planDelays(page, 5);
         report(`plan delay ${scenario} (median of ${delays.length})`, median(delays), 'ms');
@@ -116,7 +105,7 @@ describe('dashboard figures', () => {
   }
 
   test('the dashboard screenshot: the flip in flight', async () => {
-    const page = await openDashboard(browser.context, `${server.url}/#scenario=hover`);
+    const page = await openDashboard(env.browser.context, `${env.server.url}/#scenario=hover`);
     try {
       await selectOption(page, 'scenario', 'flip');
       await waitForRun(page, 'flip');

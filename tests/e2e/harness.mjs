@@ -1,5 +1,7 @@
 // Shared fixtures for the browser tests: the real quadlab server on a free port, Debian's
 // Chromium through playwright-core (installed by `npm ci` in web/), and helpers to drive the page.
+import assert from 'node:assert/strict';
+import { after, before } from 'node:test';
 import { spawn } from 'node:child_process';
 import fs from 'node:fs';
 import net from 'node:net';
@@ -217,3 +219,30 @@ export function report(name, value, unit = '') {
 }
 
 export const screenshotPath = (name) => path.join(OUTPUT, `${name}.png`);
+
+/** Starts the server and the browser before a test file's tests and stops both after them:
+ *  `const env = useServerAndBrowser();`, then `env.server.url`, `env.browser.context` in tests. */
+export function useServerAndBrowser() {
+  const env = {};
+  before(async () => {
+    env.server = await startServer();
+    env.browser = await launchBrowser();
+  });
+  after(async () => {
+    await env.browser?.close();
+    await env.server?.stop();
+  });
+  return env;
+}
+
+/** Opens `url` in a fresh tab, runs `body(page)`, requires a clean console, and closes the tab. */
+export async function inTab(browser, url, body, { expectedErrors, beforeGoto } = {}) {
+  const page = await openDashboard(browser.context, url, { expectedErrors, beforeGoto });
+  try {
+    await body(page);
+    assert.deepEqual(page.problems, [], 'console errors or uncaught exceptions');
+  } finally {
+    await page.close();
+  }
+}
+

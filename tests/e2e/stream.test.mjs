@@ -1,37 +1,18 @@
 // The event stream as the page receives it, on the wire (DevTools protocol), against the steps
 // the server recorded (its ring, read back with Last-Event-ID): reconnects, exports, resets.
-import { after, before, describe, test } from 'node:test';
+import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import {
-  clickButton, debug, launchBrowser, openDashboard, sessionView, sleep, startRelay, startServer,
+  clickButton, debug, sessionView, sleep, startRelay, inTab, useServerAndBrowser,
 } from './harness.mjs';
 import { serverSteps, watchEventSources } from './wire.mjs';
 
-let server;
-let browser;
+const env = useServerAndBrowser();
 
-before(async () => {
-  server = await startServer();
-  browser = await launchBrowser();
-});
-
-after(async () => {
-  await browser?.close();
-  await server?.stop();
-});
-
-/** Opens a fresh tab per test, its event streams watched from the first message. */
-async function withPage(hash, body, { base = server.url, expectedErrors } = {}) {
-  const beforeGoto = async (p) => { p.wire = await watchEventSources(p); };
-  const page = await openDashboard(browser.context, `${base}/${hash}`, { expectedErrors, beforeGoto });
-  try {
-    await body(page);
-    assert.deepEqual(page.problems, [], 'console errors or uncaught exceptions');
-  } finally {
-    await page.close();
-  }
-}
+/** A fresh tab per test, its event streams watched from the first message. */
+const withPage = (hash, body, { base = env.server.url, expectedErrors } = {}) =>
+  inTab(env.browser, `${base}/${hash}`, body, { expectedErrors, beforeGoto: async (p) => { p.wire = await watchEventSources(p); } });
 
 const lastState = (page) => debug(page, () => window.__quadlab.log.last);
 
@@ -50,13 +31,13 @@ describe('the stream on the wire', () => {
       // The oracle: the same steps as the server recorded them, read on a stream of our own
       // (from step 1: Last-Event-ID cannot ask for step 0, which is the spec's initial state).
       const skip = n[0] === 0 ? 1 : 0;
-      const recorded = await serverSteps(server.url, sessionId, n[skip] - 1, n.at(-1));
+      const recorded = await serverSteps(env.server.url, sessionId, n[skip] - 1, n.at(-1));
       assert.ok(recorded.length > 20, `${recorded.length} steps recorded`);
       assert.deepEqual(n.slice(skip), recorded.map((s) => s.n), 'the page holds the recorded steps');
       assert.equal(lines[0], 't,x,vx,y,vy,theta,omega,u1,u2,x_des,vx_des,y_des,vy_des,theta_des,omega_des');
       assert.equal(lines.length - 1, n.length, 'one row per step');
       if (skip) {
-        const { spec } = await sessionView(server.url, page);
+        const { spec } = await sessionView(env.server.url, page);
         assert.deepEqual(lines[1].split(',').slice(0, 7).map(Number), [0, ...spec.initial_state], 'row 1: step 0');
       }
       recorded.forEach((s, i) => {
@@ -77,7 +58,7 @@ describe('the stream on the wire', () => {
   });
 
   test('a dropped connection reconnects without duplicating frames', async () => {
-    const relay = await startRelay(server.url);
+    const relay = await startRelay(env.server.url);
     try {
       await withPage('#scenario=hover', async (page) => {
         const streams = [];
@@ -94,7 +75,7 @@ describe('the stream on the wire', () => {
         const received = wire.steps().filter((st) => st.n >= 1);
         const first = received[0].n;
         const last = received.at(-1).n;
-        const recorded = await serverSteps(server.url, sessionId, first - 1, last);
+        const recorded = await serverSteps(env.server.url, sessionId, first - 1, last);
 
         // On the wire, over both connections: every step the server recorded from the first to
         // the last one received, exactly once each, in order, with the server's values.
@@ -130,7 +111,7 @@ describe('the stream on the wire', () => {
       const { wire } = page;
       await clickButton(page, 'reset');
       await page.waitForFunction((n) => !window.__quadlab.log.last || window.__quadlab.log.last.n < n, n0, { timeout: 5000 });
-      const view = await sessionView(server.url, page);
+      const view = await sessionView(env.server.url, page);
       assert.equal(view.step, 0);
       await clickButton(page, 'play');
       await page.waitForFunction(() => window.__quadlab.log.length > 30, null, { timeout: 5000 });
