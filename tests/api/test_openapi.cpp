@@ -63,8 +63,9 @@ TEST_F(ServerTest, EveryDocumentedRouteAnswers) {
     if (stream_status == 200) continue;
     ASSERT_TRUE(res) << r.method << " " << path;
     EXPECT_NE(res->status, 405) << r.method << " " << path;
-    if (res->status == 404)
+    if (res->status == 404) {
       EXPECT_EQ(res->body.find("no route"), std::string::npos) << r.method << " " << path << ": " << res->body;
+    }
   }
 }
 
