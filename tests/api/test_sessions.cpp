@@ -147,8 +147,10 @@ TEST_F(SessionsTest, HoldFinishesAndLoopRestarts) {
     EXPECT_EQ(s["t"], 0.0);
     EXPECT_EQ(s["z"], json({0.5, 0, -0.5, 0, 0, 0}));
   }
-  for (const SseEvent& e : of(events, "frame"))
-    for (const json& s : e.json()["steps"]) EXPECT_LT(s["n"].get<int>(), 20);
+  for (const SseEvent& e : of(events, "frame")) {
+    const json frame = e.json();  // kept: a range-for over e.json()["steps"] would outlive the temporary
+    for (const json& s : frame["steps"]) EXPECT_LT(s["n"].get<int>(), 20);
+  }
   for (const SseEvent& e : of(events, "status")) EXPECT_NE(e.json()["status"], "finished");
 }
 
