@@ -139,7 +139,6 @@ App::App(AppConfig config)
 App::~App() = default;
 
 void App::install_handlers() {
-  // Every open event stream holds a worker for as long as it is open; leave room for REST calls.
   http_.set_payload_max_length(kMaxBodyBytes);
   // httplib's default adds SO_REUSEPORT, which lets a second `quadlab serve` bind the same port
   // and silently take half the connections; SO_REUSEADDR alone still allows a quick restart.
