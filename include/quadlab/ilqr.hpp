@@ -11,21 +11,10 @@
 
 #include "quadlab/problem.hpp"
 #include "quadlab/riccati.hpp"
+#include "quadlab/solve_status.hpp"
+#include "quadlab/types.hpp"
 
 namespace quadlab {
-
-enum class SolveStatus { converged, max_iterations, line_search_failed, diverged, cancelled };
-
-inline const char* to_string(SolveStatus s) {
-  switch (s) {
-    case SolveStatus::converged: return "converged";
-    case SolveStatus::max_iterations: return "max_iterations";
-    case SolveStatus::line_search_failed: return "line_search_failed";
-    case SolveStatus::diverged: return "diverged";
-    case SolveStatus::cancelled: return "cancelled";
-  }
-  return "unknown";
-}
 
 struct IlqrSettings {
   int max_iterations = 100;   // iteration cap
@@ -34,7 +23,7 @@ struct IlqrSettings {
   double mu_min = 1e-2;       // smallest non-zero regularisation (robust on the study's tasks)
   double mu_max = 1e10;       // past this the line search has failed for good
   double mu_factor = 1.6;     // Tassa's Δ₀: growth of the regularisation step
-  double state_limit = 1e6;   // a rollout leaving |z| < state_limit has diverged
+  double state_limit = kStateLimit;  // a rollout leaving |z| < state_limit has diverged
 };
 
 // One line of the per-iteration log; iteration 0 is the initial guess.

@@ -4,11 +4,17 @@
 #include <cmath>
 #include <optional>
 
+#include "quadlab/enum_names.hpp"
 #include "quadlab/types.hpp"
 
 namespace quadlab {
 
 enum class Integrator { euler, rk4 };
+
+template <>
+struct EnumNames<Integrator> {
+  static constexpr std::array<std::string_view, 2> names{"euler", "rk4"};
+};
 
 struct ModelParams {
   double mass = 0.6;      // m, kg

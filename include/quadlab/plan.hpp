@@ -42,6 +42,30 @@ inline LqrSolution hover_lqr(const ModelParams& params, const Vec6& q, const Vec
   return solve_dare(J.A, J.B, q.asDiagonal(), r.asDiagonal());
 }
 
+// LQR's DARE as a solve status: converged, out of iterations, or blown up.
+inline SolveStatus lqr_status(const LqrSolution& lqr) {
+  if (lqr.converged) return SolveStatus::converged;
+  return lqr.P.allFinite() ? SolveStatus::max_iterations : SolveStatus::diverged;
+}
+
+// What flies once a plan's horizon N has passed: the LQR about hover with the final weights,
+// holding z_des,N. ERRATA: θ = 0 (mod 2π) is the only rest orientation, so this is valid for every
+// scenario's final target (the flip ends at θ = 2π).
+struct HoldLaw {
+  LqrSolution lqr;
+  Vec6 target = Vec6::Zero();
+  Policy policy;  // stationary
+};
+
+inline HoldLaw hold_law(const Spec& spec) {
+  HoldLaw h;
+  h.lqr = hover_lqr(spec.model, weight_at(spec, spec.horizon), spec.controller.R);
+  h.target = reference_at(spec, spec.horizon);
+  const PlanarQuadrotor model(spec.model);
+  h.policy = stationary_policy(h.target, model.hover(), h.lqr.K, spec.controller.u_min, spec.controller.u_max);
+  return h;
+}
+
 namespace detail {
 
 inline double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -93,7 +117,7 @@ inline Plan make_plan(const Spec& spec, const Vec6& z_start, int start = 0, cons
       plan.lqr = hover_lqr(spec.model, spec.controller.Q, spec.controller.R);
       const std::vector<Mat26> K(N, plan.lqr->K);
       plan.policy = detail::reference_policy(p, K, {});
-      plan.solver.status = plan.lqr->converged ? SolveStatus::converged : SolveStatus::max_iterations;
+      plan.solver.status = lqr_status(*plan.lqr);
       plan.solver.iterations = plan.lqr->iterations;
       detail::predict(model, plan);
       break;

@@ -50,6 +50,16 @@ struct Metrics {
   int saturated_steps = 0;          // steps with a rotor at a thrust limit
 };
 
+// One step of the closed loop at step n, in place on z: u_n = policy(i, z_n) (saturated),
+// z_{n+1} = F(z_n, u_n), then the pushes due after step n. i is step n's stage in the policy.
+// Whole runs (simulate) and live sessions both fly through this.
+inline Vec2 closed_loop_step(const PlanarQuadrotor& model, const Policy& policy, int i, int n, Vec6& z, Pushes& pushes) {
+  const Vec2 u = policy.control(i, z);
+  z = model.step(z, u);
+  if (pushes.due(n)) pushes.apply(z);
+  return u;
+}
+
 // Flies `policy` for policy.size() steps from z0. z_des (size N + 1) is recorded for the output.
 inline Trajectory simulate(const PlanarQuadrotor& model, const Policy& policy, const Vec6& z0,
                            std::span<const Vec6> z_des, const DisturbanceSpec& disturbance, double t0 = 0.0) {
@@ -64,9 +74,8 @@ inline Trajectory simulate(const PlanarQuadrotor& model, const Policy& policy, c
   tr.z[0] = z0;
   for (int i = 0; i < N; ++i) {
     tr.t[i] = t0 + i * dt;
-    tr.u[i] = policy.control(i, tr.z[i]);
-    tr.z[i + 1] = model.step(tr.z[i], tr.u[i]);
-    if (pushes.due(i)) pushes.apply(tr.z[i + 1]);
+    tr.z[i + 1] = tr.z[i];
+    tr.u[i] = closed_loop_step(model, policy, i, i, tr.z[i + 1], pushes);
   }
   tr.t[N] = t0 + N * dt;
   return tr;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "quadlab/enum_names.hpp"
 #include "quadlab/model.hpp"
 #include "quadlab/types.hpp"
 
@@ -20,6 +21,11 @@ enum class ReferenceType {
   schedule,  // z_des of step n = target of the schedule segment containing n
 };
 enum class OnEnd { hold, loop };  // what a live session does when the horizon ends
+
+template <> struct EnumNames<ControllerType> { static constexpr std::array<std::string_view, 3> names{"lqr", "tvlqr", "ilqr"}; };
+template <> struct EnumNames<InitialControls> { static constexpr std::array<std::string_view, 2> names{"hover", "zeros"}; };
+template <> struct EnumNames<ReferenceType> { static constexpr std::array<std::string_view, 3> names{"setpoint", "circle", "schedule"}; };
+template <> struct EnumNames<OnEnd> { static constexpr std::array<std::string_view, 2> names{"hold", "loop"}; };
 
 // Steps from ≤ n < to use Q and target; the segment whose `to` is the horizon also covers step N.
 struct Segment {

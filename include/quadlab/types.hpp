@@ -26,4 +26,9 @@ inline bool spd_inverse(const Mat2& S, Mat2& S_inv) {
 // State indices, z = (x, vx, y, vy, θ, ω).
 inline constexpr int kX = 0, kVx = 1, kY = 2, kVy = 3, kTheta = 4, kOmega = 5;
 
+// A state this large in any component (or non-finite) has left every sane range: iLQR calls such
+// a rollout diverged, a live session stops there, and specs may not ask for one.
+inline constexpr double kStateLimit = 1e6;
+inline bool in_state_range(const Vec6& z) { return z.cwiseAbs().maxCoeff() < kStateLimit; }
+
 }  // namespace quadlab
