@@ -18,6 +18,10 @@ add_executable(quadlab_alloc_tests test_ilqr_alloc.cpp)
 target_link_libraries(quadlab_alloc_tests PRIVATE quadlab::core GTest::gtest_main)
 gtest_discover_tests(quadlab_alloc_tests DISCOVERY_TIMEOUT 60)
 
-if(QUADLAB_BUILD_SERVER AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/api/CMakeLists.txt)
+if(QUADLAB_BUILD_SERVER)
+  add_subdirectory(session)
   add_subdirectory(api)
+  # Dependencies point one way (README, "Code"): no layer includes a layer above it.
+  add_test(NAME server_layers COMMAND ${CMAKE_COMMAND} -DSERVER=${PROJECT_SOURCE_DIR}/server
+           -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
 endif()

@@ -1,8 +1,11 @@
 // GET /api/openapi.json hangs together: every $ref resolves, and every documented route answers
 // (none falls through to "no route" or 405). Whether the document describes what the server really
 // sends is checked against real responses with a JSON-Schema validator: tests/e2e/openapi.test.mjs.
+#include <fstream>
 #include <functional>
+#include <iterator>
 
+#include "api_error.hpp"
 #include "route_table.hpp"
 #include "server_fixture.hpp"
 
@@ -67,6 +70,29 @@ TEST_F(ServerTest, EveryDocumentedRouteAnswers) {
       EXPECT_EQ(res->body.find("no route"), std::string::npos) << r.method << " " << path << ": " << res->body;
     }
   }
+}
+
+}  // namespace
+}  // namespace quadlab::test
+
+namespace quadlab::test {
+namespace {
+
+// Each error code is named once, in api_error.hpp's table; the schema and the docs must agree.
+TEST_F(ServerTest, EveryErrorCodeIsInTheSchemaAndTheDocs) {
+  const json doc = fetch_document(cli_);
+  const json& listed = doc["components"]["schemas"]["Error"]["properties"]["error"]["properties"]["code"]["enum"];
+  std::ifstream file(QUADLAB_API_DOC);
+  const std::string api_md((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(api_md.empty()) << QUADLAB_API_DOC;
+  std::size_t n = 0;
+  for (std::string_view name : names_of<server::ErrorCode>()) {
+    EXPECT_EQ(listed.at(n++), std::string(name));
+    std::string quoted(1, '`');
+    quoted.append(name).push_back('`');
+    EXPECT_NE(api_md.find(quoted), std::string::npos) << name << " is not in docs/API.md";
+  }
+  EXPECT_EQ(listed.size(), n);
 }
 
 }  // namespace

@@ -1,0 +1,5 @@
+add_library(quadlab_cli STATIC
+  cli.cpp
+  serve.cpp)
+target_include_directories(quadlab_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(quadlab_cli PUBLIC quadlab_http)

@@ -1,0 +1,86 @@
+#include "cli.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "api_error.hpp"
+#include "json_parse.hpp"
+#include "quadlab/run.hpp"
+#include "quadlab/scenarios.hpp"
+#include "result_codec.hpp"
+#include "spec_codec.hpp"
+
+namespace quadlab::server {
+
+using nlohmann::json;
+
+namespace {
+
+// At most kMaxDocumentBytes, like a request body: /dev/zero or a log file is not read whole.
+std::string read_bounded(std::istream& in, const std::string& path) {
+  std::string text(kMaxDocumentBytes + 1, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  if (in.bad()) throw ApiError(400, ErrorCode::bad_input, "cannot read " + path, "--spec");
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.size() > kMaxDocumentBytes)
+    throw ApiError(400, ErrorCode::bad_input, path + " is over " + std::to_string(kMaxDocumentBytes) + " bytes", "--spec");
+  return text;
+}
+
+json read_spec_file(const std::string& path) {
+  if (path.empty()) return json::object();
+  std::ifstream file;
+  if (path != "-") {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) throw ApiError(400, ErrorCode::bad_input, path + " is a directory", "--spec");
+    file.open(path, std::ios::binary);
+    if (!file) throw ApiError(400, ErrorCode::bad_input, "cannot read " + path, "--spec");
+  }
+  const std::string text = read_bounded(path == "-" ? std::cin : file, path);
+  try {
+    return parse_json(text);
+  } catch (const ApiError& e) {
+    if (e.code != ErrorCode::bad_json) throw;
+    throw ApiError(400, ErrorCode::bad_json, e.what(), "--spec");
+  }
+}
+
+// Scenario defaults, then the spec file, then the flags: each merge is validated.
+Spec resolve(const RunOptions& o) {
+  const auto base = scenario_spec(o.scenario);
+  if (!base) return spec_from_json({{"scenario", o.scenario}});  // throws, naming "scenario"
+  Spec spec = merge_spec(*base, read_spec_file(o.spec_path));
+  json flags = json::object();
+  if (o.disturbance) flags["disturbance"]["enabled"] = true;
+  if (o.seed) flags["disturbance"]["seed"] = *o.seed;
+  return merge_spec(spec, flags);
+}
+
+}  // namespace
+
+int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
+  try {
+    if (o.format != "json" && o.format != "csv") throw invalid_field("--format", "must be json or csv");
+    const Spec spec = resolve(o);
+    const RunResult result = run(spec);
+    if (o.format == "csv")
+      out << result_to_csv(result);
+    else
+      out << result_to_json(spec, result).dump() << '\n';
+    return out.good() ? 0 : 1;
+  } catch (const ApiError& e) {
+    err << "error: " << (e.field.empty() ? "" : e.field + ": ") << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    err << "error: " << e.what() << '\n';
+    return 1;
+  }
+}
+
+int scenarios_command(std::ostream& out) {
+  out << scenarios_to_json().dump(2) << '\n';
+  return 0;
+}
+
+}  // namespace quadlab::server

@@ -1,0 +1,143 @@
+// The one validator of a complete spec, shared by the CLI, POST /api/runs and the live sessions.
+// It names the first field at fault the way a client wrote it: "controller.schedule[2].Q[4]".
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "json_fields.hpp"
+#include "quadlab/scenarios.hpp"
+#include "spec_codec.hpp"
+
+namespace quadlab::server {
+
+namespace {
+
+using fields::element;
+using fields::member;
+
+// States and targets beyond kStateLimit are not a planar quadrotor any more; iLQR calls a
+// rollout that leaves it diverged.
+constexpr double kMaxState = kStateLimit;
+
+void require(bool ok, const std::string& field, const std::string& message) {
+  if (!ok) throw invalid_field(field, message);
+}
+
+void require_finite(double x, const std::string& field) {
+  require(std::isfinite(x), field, "must be a finite number");
+}
+
+template <class V>
+void require_each(const V& v, const std::string& field, bool (*ok)(double), const std::string& message) {
+  for (int i = 0; i < v.size(); ++i) {
+    require_finite(v[i], element(field, i));
+    require(ok(v[i]), element(field, i), message);
+  }
+}
+
+bool is_state(double x) { return std::abs(x) <= kMaxState; }
+bool non_negative(double x) { return x >= 0.0; }
+bool positive(double x) { return x > 0.0; }
+bool not_nan(double x) { return !std::isnan(x); }
+
+void validate_reference(const ReferenceSpec& r, const std::string& path) {
+  require_each(r.target, member(path, "target"), is_state, within_state_range());
+  require_finite(r.radius, member(path, "radius"));
+  require(r.radius > 0.0 && r.radius <= kMaxState, member(path, "radius"), "must be > 0 (m) and at most " + number_text(kMaxState));
+  require(r.period_steps >= 1, member(path, "period_steps"), "must be at least 1");
+  require_finite(r.theta, member(path, "theta"));
+}
+
+void validate_segment(const Segment& s, int horizon, const std::string& path) {
+  require(s.from >= 0, member(path, "from"), "must be at least 0");
+  require(s.to <= horizon, member(path, "to"), "must be at most the horizon (" + std::to_string(horizon) + ")");
+  require(s.from < s.to, member(path, "to"), "must be greater than from (" + std::to_string(s.from) + ")");
+  require_each(s.Q, member(path, "Q"), non_negative, "must be ≥ 0 (Q is positive semi-definite)");
+  require_each(s.target, member(path, "target"), is_state, within_state_range());
+}
+
+// Thrust limits may be infinite (no limit) but never NaN, and never cross.
+void validate_limits(const ControllerSpec& c, const std::string& path) {
+  for (int i = 0; i < 2; ++i) {
+    require(not_nan(c.u_min[i]) && c.u_min[i] < INFINITY, element(member(path, "u_min"), i), "must be a number or null");
+    require(not_nan(c.u_max[i]) && c.u_max[i] > -INFINITY, element(member(path, "u_max"), i), "must be a number or null");
+    require(c.u_min[i] <= c.u_max[i], member(path, "u_min"),
+            "must not exceed u_max (rotor " + std::to_string(i + 1) + ")");
+  }
+}
+
+void validate_controller(const ControllerSpec& c, int horizon, const std::string& path) {
+  require_each(c.Q, member(path, "Q"), non_negative, "must be ≥ 0 (Q is positive semi-definite)");
+  require_each(c.R, member(path, "R"), positive, "must be > 0 (R is positive definite)");
+  require(c.schedule.size() <= kMaxScheduleSegments, member(path, "schedule"),
+          "must have at most " + std::to_string(kMaxScheduleSegments) + " segments");
+  for (std::size_t i = 0; i < c.schedule.size(); ++i)
+    validate_segment(c.schedule[i], horizon, element(member(path, "schedule"), i));
+  validate_limits(c, path);
+  const std::string iterations = member(path, "max_iterations");
+  require(c.max_iterations >= 1 && c.max_iterations <= 1000, iterations, "must be between 1 and 1000");
+  require_finite(c.tolerance, member(path, "tolerance"));
+  require(c.tolerance > 0.0, member(path, "tolerance"), "must be > 0");
+  if (c.type == ControllerType::ilqr) {
+    const long long work = static_cast<long long>(horizon) * c.max_iterations;
+    require(work <= kIlqrWorkBudget, iterations,
+            "horizon × max_iterations = " + std::to_string(work) + " exceeds the iLQR work budget of " +
+                std::to_string(kIlqrWorkBudget) + "; lower max_iterations or the horizon");
+  }
+}
+
+void validate_disturbance(const DisturbanceSpec& d, const std::string& path) {
+  require(d.period_steps >= 1, member(path, "period_steps"), "must be at least 1");
+  require_finite(d.magnitude, member(path, "magnitude"));
+  require(d.magnitude >= 0.0 && d.magnitude <= kMaxState, member(path, "magnitude"), "must be ≥ 0 and at most " + number_text(kMaxState));
+}
+
+}  // namespace
+
+void validate_model(const ModelParams& m, const std::string& path) {
+  const auto check = [&](double x, const char* key, const char* unit) {
+    require_finite(x, member(path, key));
+    require(x > 0.0, member(path, key), std::string("must be > 0 (") + unit + ")");
+  };
+  check(m.mass, "mass", "kg");
+  check(m.inertia, "inertia", "kg·m²");
+  check(m.arm, "arm", "m");
+  check(m.dt, "dt", "s");
+  require(m.dt <= 1.0, member(path, "dt"), "must be at most 1 s");
+  require_finite(m.gravity, member(path, "gravity"));
+  require(m.gravity >= 0.0, member(path, "gravity"), "must be ≥ 0 (m/s²)");
+  require(m.integrator == Integrator::euler || m.integrator == Integrator::rk4, member(path, "integrator"),
+          "must be euler or rk4");
+}
+
+void validate_live(const ModelParams& m, double speed, const std::string& path) {
+  if (!flyable_live(m.dt, speed)) throw too_fast_error(speed, path);
+}
+
+std::string number_text(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
+std::string within_state_range() { return "must be within ±" + number_text(kStateLimit); }
+
+ApiError too_fast_error(double speed, const std::string& path) {
+  char message[128];
+  std::snprintf(message, sizeof message, "must be at least %g s for a live session at speed %g (%g steps per second at most)",
+                speed / kMaxLiveStepsPerSecond, speed, kMaxLiveStepsPerSecond);
+  return invalid_field(member(path, "dt"), message);
+}
+
+void validate(const Spec& s) {
+  require(scenario_spec(s.scenario).has_value(), "scenario", "unknown scenario \"" + s.scenario + "\"");
+  validate_model(s.model, "model");
+  require(s.horizon >= 1 && s.horizon <= kMaxHorizon, "horizon",
+          "must be between 1 and " + std::to_string(kMaxHorizon) + " steps");
+  require_each(s.initial_state, "initial_state", is_state, within_state_range());
+  validate_reference(s.reference, "reference");
+  validate_controller(s.controller, s.horizon, "controller");
+  validate_disturbance(s.disturbance, "disturbance");
+}
+
+}  // namespace quadlab::server

@@ -1,0 +1,52 @@
+#pragma once
+// The HTTP application: one httplib::Server with the REST routes, the session routes, the static
+// web app, the one error shape for 400/404/405/411/413/415, the body limit and the request log.
+// main.cpp and the API tests build it the same way.
+#include <memory>
+#include <string>
+
+#include "guarded_server.hpp"
+#include "route_context.hpp"
+#include "session_manager.hpp"
+
+namespace quadlab::server {
+
+class SolveGate;
+class StreamGate;
+
+struct AppConfig {
+  std::string web_root = "web/dist";  // the built web app; a missing folder gives a hint, not a crash
+  SessionConfig sessions;
+  int threads = 64;          // workers; each open SSE stream holds one (raised to fit max_sessions)
+  int rest_workers = 16;     // workers no event stream may take: REST is answered while streams are open
+  int streams_per_session = 8;
+  ConnectionLimits connections;  // caps and deadlines of the connection layer (guarded_server.hpp)
+  bool log_requests = true;  // one line per request on stderr: method, path, status, ms
+  int max_solves = 0;        // concurrent POST /api/runs solves before 429; 0 = hardware threads
+};
+
+class App {
+ public:
+  explicit App(AppConfig config);
+  ~App();
+  App(const App&) = delete;
+  App& operator=(const App&) = delete;
+
+  GuardedServer& http() { return http_; }
+  SessionManager& sessions() { return sessions_; }
+  StreamGate& streams() { return *streams_; }
+  SolveGate& solves() { return *solves_; }
+  const AppConfig& config() const { return config_; }
+
+ private:
+  void install_handlers();
+
+  AppConfig config_;
+  SessionManager sessions_;             // declared before http_: handlers use it until http_ is gone
+  std::unique_ptr<SolveGate> solves_;
+  std::unique_ptr<StreamGate> streams_;
+  GuardedServer http_;
+  RouteContext routes_;
+};
+
+}  // namespace quadlab::server

@@ -1,0 +1,172 @@
+// The schemas of docs/API.md, written as JSON: easier to hold next to the contract than builder
+// calls. tests/api/test_openapi.cpp checks that every $ref resolves.
+#include "openapi.hpp"
+
+#include <string>
+
+#include "api_error.hpp"
+#include "live_limits.hpp"
+#include "quadlab/scenarios.hpp"
+#include "session_types.hpp"
+#include "spec_codec.hpp"
+
+namespace quadlab::server {
+
+namespace {
+
+constexpr const char* kSchemas = R"json({
+  "Error": {"type": "object", "required": ["error"], "properties": {"error": {"type": "object",
+    "required": ["code", "message", "field"], "properties": {
+      "code": {"type": "string"},
+      "message": {"type": "string"},
+      "field": {"type": "string", "nullable": true, "example": "controller.R[1]"}}}}},
+  "Vec6": {"type": "array", "items": {"type": "number"}, "minItems": 6, "maxItems": 6,
+    "description": "[x, vx, y, vy, theta, omega]"},
+  "Vec2": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2,
+    "description": "[u1, u2], N"},
+  "Matrix": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}, "description": "row-major"},
+  "ThrustLimit": {"nullable": true, "oneOf": [{"type": "number"}, {"type": "array", "minItems": 2, "maxItems": 2,
+    "items": {"type": "number", "nullable": true}}], "description": "null: no limit; a number: both rotors"},
+  "Model": {"type": "object", "additionalProperties": false, "properties": {
+    "mass": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
+    "inertia": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
+    "arm": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
+    "gravity": {"type": "number", "minimum": 0},
+    "dt": {"type": "number", "exclusiveMinimum": true, "minimum": 0, "maximum": 1},
+    "integrator": {"type": "string"}}},
+  "Segment": {"type": "object", "additionalProperties": false, "required": ["from", "to", "Q"], "properties": {
+    "from": {"type": "integer", "minimum": 0}, "to": {"type": "integer"},
+    "Q": {"$ref": "#/components/schemas/Vec6"}, "target": {"$ref": "#/components/schemas/Vec6"}}},
+  "Reference": {"type": "object", "additionalProperties": false, "properties": {
+    "type": {"type": "string"},
+    "target": {"$ref": "#/components/schemas/Vec6"},
+    "radius": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
+    "period_steps": {"type": "integer", "minimum": 1}, "theta": {"type": "number"}}},
+  "Controller": {"type": "object", "additionalProperties": false, "properties": {
+    "type": {"type": "string"},
+    "Q": {"$ref": "#/components/schemas/Vec6"}, "R": {"$ref": "#/components/schemas/Vec2"},
+    "schedule": {"type": "array", "items": {"$ref": "#/components/schemas/Segment"}},
+    "u_min": {"$ref": "#/components/schemas/ThrustLimit"}, "u_max": {"$ref": "#/components/schemas/ThrustLimit"},
+    "max_iterations": {"type": "integer", "minimum": 1, "maximum": 1000,
+      "description": "iLQR; horizon × max_iterations must stay within the work budget"},
+    "tolerance": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
+    "initial_controls": {"type": "string"}}},
+  "Disturbance": {"type": "object", "additionalProperties": false, "properties": {
+    "enabled": {"type": "boolean"}, "period_steps": {"type": "integer", "minimum": 1},
+    "magnitude": {"type": "number", "minimum": 0}, "seed": {"type": "integer", "minimum": 0}}},
+  "Spec": {"type": "object", "additionalProperties": false, "properties": {
+    "scenario": {"type": "string"},
+    "model": {"$ref": "#/components/schemas/Model"},
+    "horizon": {"type": "integer", "minimum": 1, "maximum": 100000},
+    "initial_state": {"$ref": "#/components/schemas/Vec6"},
+    "reference": {"$ref": "#/components/schemas/Reference"},
+    "controller": {"$ref": "#/components/schemas/Controller"},
+    "disturbance": {"$ref": "#/components/schemas/Disturbance"},
+    "on_end": {"type": "string"}}},
+  "SpecPatch": {"allOf": [{"$ref": "#/components/schemas/Spec"}],
+    "description": "Any subset of a Spec; merges over the defaults of `scenario` (default hover)."},
+  "OpenApiDocument": {"type": "object", "description": "An OpenAPI 3.0 document"},
+  "Health": {"type": "object", "properties": {"status": {"type": "string"}, "version": {"type": "string"},
+    "sessions": {"type": "integer"}}},
+  "ScenarioList": {"type": "object", "properties": {"scenarios": {"type": "array", "items": {"type": "object",
+    "properties": {"name": {"type": "string"}, "description": {"type": "string"},
+      "spec": {"$ref": "#/components/schemas/Spec"}}}}}},
+  "SolverReport": {"type": "object", "properties": {
+    "status": {"type": "string"},
+    "iterations": {"type": "integer"}, "cost": {"type": "number"}, "solve_ms": {"type": "number"},
+    "cost_history": {"type": "array", "items": {"type": "number"}},
+    "log": {"type": "array", "items": {"$ref": "#/components/schemas/SolverIteration"}}}},
+  "SolverIteration": {"type": "object", "properties": {"iteration": {"type": "integer"}, "cost": {"type": "number"},
+    "alpha": {"type": "number"}, "regularization": {"type": "number"}, "ms": {"type": "number"}}},
+  "Result": {"type": "object", "required": ["spec", "t", "z", "u", "z_des", "metrics", "solver"], "properties": {
+    "spec": {"$ref": "#/components/schemas/Spec"},
+    "t": {"type": "array", "items": {"type": "number"}, "description": "N + 1 times, s"},
+    "z": {"type": "array", "items": {"$ref": "#/components/schemas/Vec6"}, "description": "N + 1 states"},
+    "u": {"type": "array", "items": {"$ref": "#/components/schemas/Vec2"}, "description": "N controls"},
+    "z_des": {"type": "array", "items": {"$ref": "#/components/schemas/Vec6"}},
+    "metrics": {"type": "object", "properties": {"cost": {"type": "number"},
+      "max_position_error": {"type": "number"}, "rms_position_error": {"type": "number"},
+      "final_state": {"$ref": "#/components/schemas/Vec6"}, "u_min_seen": {"type": "number"},
+      "u_max_seen": {"type": "number"}, "saturated_steps": {"type": "integer"}}},
+    "solver": {"$ref": "#/components/schemas/SolverReport"},
+    "gains": {"type": "object", "description": "lqr only", "properties": {"K": {"$ref": "#/components/schemas/Matrix"},
+      "P": {"$ref": "#/components/schemas/Matrix"}, "spectral_radius": {"type": "number"}}}}},
+  "LinearizeRequest": {"type": "object", "additionalProperties": false, "properties": {
+    "model": {"$ref": "#/components/schemas/Model"}, "z": {"$ref": "#/components/schemas/Vec6"},
+    "u": {"$ref": "#/components/schemas/Vec2"}}},
+  "Linearization": {"type": "object", "properties": {"A": {"$ref": "#/components/schemas/Matrix"},
+    "B": {"$ref": "#/components/schemas/Matrix"}}},
+  "LqrRequest": {"type": "object", "additionalProperties": false, "properties": {
+    "model": {"$ref": "#/components/schemas/Model"}, "Q": {"$ref": "#/components/schemas/Vec6"},
+    "R": {"$ref": "#/components/schemas/Vec2"}, "z": {"$ref": "#/components/schemas/Vec6"},
+    "u": {"$ref": "#/components/schemas/Vec2"}}},
+  "LqrSolution": {"type": "object", "properties": {"K": {"$ref": "#/components/schemas/Matrix"},
+    "P": {"$ref": "#/components/schemas/Matrix"},
+    "eigenvalues": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}, "description": "[re, im]"},
+    "spectral_radius": {"type": "number"}, "status": {"type": "string"},
+    "iterations": {"type": "integer"}, "residual": {"type": "number"}}},
+  "Speed": {"type": "number", "description": "simulated seconds per wall second"},
+  "SessionCreate": {"type": "object", "additionalProperties": false, "properties": {
+    "spec": {"$ref": "#/components/schemas/SpecPatch"}, "speed": {"$ref": "#/components/schemas/Speed"}}},
+  "SessionPatch": {"type": "object", "additionalProperties": false, "properties": {
+    "spec": {"$ref": "#/components/schemas/SpecPatch"}, "speed": {"$ref": "#/components/schemas/Speed"}}},
+  "SessionCommand": {"type": "object", "required": ["action"], "properties": {
+    "action": {"type": "string"},
+    "impulse": {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3,
+      "description": "[dvx, dvy, domega], required for push"}}},
+  "SessionView": {"type": "object", "properties": {"id": {"type": "string"},
+    "spec": {"$ref": "#/components/schemas/Spec"},
+    "status": {"type": "string"},
+    "speed": {"$ref": "#/components/schemas/Speed"},
+    "t": {"type": "number"}, "step": {"type": "integer"}, "revision": {"type": "integer"},
+    "plan_revision": {"type": "integer", "description": "the revision the flying plan answers"},
+    "realtime_factor": {"type": "number", "description": "simulated over wall time in the last ~1 s window; 0 while paused"},
+    "streams": {"type": "integer", "description": "open event streams"},
+    "solves": {"type": "object", "description": "re-solves since the session started",
+      "properties": {"started": {"type": "integer"}, "completed": {"type": "integer"},
+        "superseded": {"type": "integer"}, "failed": {"type": "integer"}}},
+    "last_solve": {"type": "object", "nullable": true, "properties": {"status": {"type": "string"},
+      "iterations": {"type": "integer"}, "solve_ms": {"type": "number"}, "cost": {"type": "number"}}}}},
+  "SessionCreated": {"allOf": [{"$ref": "#/components/schemas/SessionView"}, {"type": "object",
+    "properties": {"events_url": {"type": "string"}}}]}
+})json";
+
+template <class E>
+nlohmann::json names() {
+  nlohmann::json list = nlohmann::json::array();
+  for (std::string_view name : names_of<E>()) list.push_back(name);
+  return list;
+}
+
+// The enums and bounds come from their one definition in the code.
+void fill_from_code(nlohmann::json& s) {
+  auto prop = [&s](const char* schema, const char* property) -> nlohmann::json& { return s[schema]["properties"][property]; };
+  s["Error"]["properties"]["error"]["properties"]["code"]["enum"] = names<ErrorCode>();
+  prop("Model", "integrator")["enum"] = names<Integrator>();
+  prop("Reference", "type")["enum"] = names<ReferenceType>();
+  prop("Controller", "type")["enum"] = names<ControllerType>();
+  prop("Controller", "initial_controls")["enum"] = names<InitialControls>();
+  prop("Controller", "max_iterations")["description"] = "iLQR; horizon × max_iterations ≤ " + std::to_string(kIlqrWorkBudget);
+  nlohmann::json scenario_names = nlohmann::json::array();
+  for (const Scenario& sc : quadlab::scenarios()) scenario_names.push_back(sc.name);
+  prop("Spec", "scenario")["enum"] = scenario_names;
+  prop("Spec", "on_end")["enum"] = names<OnEnd>();
+  prop("Spec", "horizon")["maximum"] = kMaxHorizon;
+  prop("SolverReport", "status")["enum"] = names<SolveStatus>();
+  prop("LqrSolution", "status")["enum"] = names<SolveStatus>();
+  prop("SessionCommand", "action")["enum"] = names<SessionAction>();
+  prop("SessionView", "status")["enum"] = names<SessionState>();
+  s["SessionView"]["properties"]["last_solve"]["properties"]["status"]["enum"] = names<SolveStatus>();
+  s["Speed"]["minimum"] = kMinSpeed;
+  s["Speed"]["maximum"] = kMaxSpeed;
+}
+
+}  // namespace
+
+nlohmann::json openapi_schemas() {
+  nlohmann::json schemas = nlohmann::json::parse(kSchemas);
+  fill_from_code(schemas);
+  return schemas;
+}
+
+}  // namespace quadlab::server

@@ -1,0 +1,13 @@
+#pragma once
+// The handlers the route table names, one per route: the stateless REST ones (rest_routes.cpp)
+// and the live-session ones (session_routes.cpp). Their paths are in the route table only.
+#include "route_context.hpp"
+
+namespace quadlab::server {
+
+// Stateless REST: health, scenarios, whole runs, linearization, LQR, the OpenAPI document.
+RouteFunction get_health, get_scenarios, get_scenario, post_runs, post_linearize, post_lqr, get_openapi;
+// Live sessions: create, view, edit, delete, commands, events.
+RouteFunction post_session, get_session, patch_session, delete_session, post_session_command, get_session_events;
+
+}  // namespace quadlab::server

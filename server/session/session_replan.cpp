@@ -1,0 +1,112 @@
+// Background re-planning of a live session: a PATCH publishes a new spec and asks for a solve; the
+// re-planner solves from the state and step the vehicle is at, warm-started from the remaining
+// controls of the plan flying there, and hands the result to the sim thread. The newest request
+// wins: an older solve notices at its next iteration and stops.
+#include "live_limits.hpp"
+#include "session.hpp"
+
+namespace quadlab::server {
+
+EditStatus Session::edit(const SpecMerge& merge, std::optional<double> speed, SessionView* after) {
+  std::lock_guard serial(edit_mutex_);
+  std::shared_ptr<const Spec> merged, base;
+  double flying_speed = 0.0;
+  {
+    std::lock_guard lock(mutex_);
+    base = spec_;
+    flying_speed = speed_;
+  }
+  // Outside the lock (it validates the whole spec); edit_mutex_ keeps base the newest spec.
+  if (merge) merged = std::make_shared<const Spec>(merge(*base));
+  if (!flyable_live((merged ? *merged : *base).model.dt, speed.value_or(flying_speed))) return EditStatus::too_fast;
+  std::lock_guard lock(mutex_);
+  if (stopping_) return EditStatus::closed;
+  ++revision_;
+  if (speed && *speed != speed_) {
+    speed_ = *speed;
+    anchor_clock(SessionClock::now());
+  }
+  if (merged) {
+    spec_ = std::move(merged);
+    spec_revision_ = revision_;
+    request_solve(false);
+  } else if (plan_->spec_revision == spec_revision_) {
+    ++plan_version_;  // the flying plan already answers this revision: announce it under it
+  }
+  ++status_version_;
+  events_cv_.notify_all();
+  if (after != nullptr) *after = view_locked();
+  return EditStatus::applied;
+}
+
+void Session::request_solve(bool from_start) {
+  solve_pending_ = true;
+  solve_from_start_ = from_start;
+  ++request_id_;  // the solve in progress (if any) is now superseded
+  solve_cv_.notify_one();
+}
+
+void Session::replan_loop() {
+  std::unique_lock lock(mutex_);
+  while (true) {
+    solve_cv_.wait(lock, [&] { return stopping_ || solve_pending_; });
+    if (stopping_) return;
+    solve_pending_ = false;
+    const bool from_start = solve_from_start_;
+    const std::uint64_t request = request_id_.load();
+    const std::shared_ptr<const Spec> spec = spec_;
+    const std::uint64_t revision = revision_;
+    const std::uint64_t spec_revision = spec_revision_;
+    const std::uint64_t epoch = epoch_;
+    const Vec6 z = from_start ? spec->initial_state : z_;
+    const int n = from_start ? 0 : n_;
+    // Warm start: what the flying plan would still do from step n on.
+    const Plan& source = (from_start ? initial_plan_ : plan_)->plan;
+    const int offset = n - source.start_step;
+    std::vector<Vec2> warm;
+    if (offset >= 0 && offset < static_cast<int>(source.u.size()) &&
+        static_cast<int>(source.u.size()) - offset == spec->horizon - n)
+      warm.assign(source.u.begin() + offset, source.u.end());
+    ++solves_.started;
+    lock.unlock();
+
+    const IterationCallback callback = [this, request, revision](const IterationInfo& info) {
+      if (stop_requested_.load() || request_id_.load() != request) return false;
+      std::lock_guard guard(mutex_);
+      note_solver(revision, info);
+      return true;
+    };
+    std::shared_ptr<FlightPlan> result;
+    std::string failure;
+    try {
+      result = plan_flight(spec, revision, spec_revision, z, n, callback, warm);
+    } catch (const std::exception& e) {
+      failure = e.what();
+    }
+
+    lock.lock();
+    if (stopping_) return;
+    if (request != request_id_.load() || (!from_start && epoch != epoch_)) {
+      ++solves_.superseded;  // a newer request is pending, or a reset made the start state void
+      continue;
+    }
+    if (!result) {
+      ++solves_.failed;
+      note_error(revision, "re-solve failed: " + failure + "; the previous plan keeps flying");
+      continue;
+    }
+    const SolverReport& report = result->plan.solver;
+    last_solve_ = SolveSummary{report.status, report.iterations, report.solve_ms, report.cost};
+    ++solves_.completed;
+    if (report.status == SolveStatus::diverged || !finite_policy(result->plan)) {
+      ++solves_.failed;
+      note_error(revision, std::string("re-solve ") + to_string(report.status) + "; the previous plan keeps flying");
+      ++status_version_;
+      continue;
+    }
+    if (from_start) initial_plan_ = result;
+    install(std::move(result));
+  }
+}
+
+}  // namespace quadlab::server

@@ -1,0 +1,85 @@
+#pragma once
+// What goes into a live session and what comes out, as plain data: commands and their outcome,
+// edits and theirs, and the snapshots a view or a stream is made of. The HTTP layer maps the
+// outcomes to statuses and the codec turns the snapshots into JSON.
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "quadlab/enum_names.hpp"
+#include "quadlab/solve_status.hpp"
+#include "quadlab/spec.hpp"
+
+namespace quadlab::server {
+
+using Vec3 = Eigen::Matrix<double, 3, 1>;
+
+enum class SessionAction { pause, resume, reset, step, push };
+
+struct SessionCommand {
+  SessionAction action = SessionAction::pause;
+  Vec3 impulse = Vec3::Zero();  // (Δvx, Δvy, Δω), push only
+};
+
+enum class CommandStatus { applied, closed, queue_full };
+enum class EditStatus { applied, closed, too_fast };  // too_fast: speed / dt over kMaxLiveStepsPerSecond
+
+enum class SessionState { running, paused, finished };
+
+struct SessionSettings {
+  std::size_t frame_capacity = 1024;  // steps a stream may lag before it drops (10 s at speed 1)
+  std::size_t note_capacity = 256;    // solver iterations and errors kept for slow streams
+  std::size_t max_commands = 64;      // queued commands before queue_full
+};
+
+// Re-planning counters, for the session view (and the tests that check solves are not queued).
+struct SolveCounters {
+  std::uint64_t started = 0;
+  std::uint64_t completed = 0;   // installed (or reported as failed)
+  std::uint64_t superseded = 0;  // cancelled or discarded because a newer revision arrived
+  std::uint64_t failed = 0;      // diverged or threw: the old plan kept flying, an `error` was sent
+};
+
+struct StatusSnapshot {
+  SessionState state = SessionState::running;
+  double t = 0.0;
+  int step = 0;
+  double speed = 1.0;
+  double realtime_factor = 0.0;
+  std::uint64_t revision = 0;
+};
+
+struct SolveSummary {
+  SolveStatus status = SolveStatus::converged;
+  int iterations = 0;
+  double solve_ms = 0.0;
+  double cost = 0.0;
+};
+
+// GET /api/sessions/{id}, as data.
+struct SessionView {
+  std::string id;
+  std::shared_ptr<const Spec> spec;  // the newest accepted spec
+  StatusSnapshot status;
+  std::uint64_t plan_revision = 0;   // the revision the flying plan answers
+  int streams = 0;
+  SolveCounters solves;
+  std::optional<SolveSummary> last_solve;
+};
+
+}  // namespace quadlab::server
+
+namespace quadlab {
+
+template <>
+struct EnumNames<server::SessionAction> {
+  static constexpr std::array<std::string_view, 5> names{"pause", "resume", "reset", "step", "push"};
+};
+template <>
+struct EnumNames<server::SessionState> {
+  static constexpr std::array<std::string_view, 3> names{"running", "paused", "finished"};
+};
+
+}  // namespace quadlab

@@ -1,0 +1,60 @@
+# Fails when a server layer includes a layer above it (README, "Code"):
+#   session ← codec ← http ← cli, and only http/httplib_include.hpp includes httplib.h.
+# Run as: cmake -DSERVER=<repo>/server -P check_layers.cmake
+set(layers session codec http cli)
+set(failures "")
+
+# The header names of each layer (headers are included by name, without a folder).
+foreach(layer IN LISTS layers)
+  file(GLOB headers RELATIVE ${SERVER}/${layer} ${SERVER}/${layer}/*.hpp)
+  set(headers_${layer} ${headers})
+endforeach()
+
+function(forbid layer pattern why)
+  file(GLOB sources ${SERVER}/${layer}/*.hpp ${SERVER}/${layer}/*.cpp)
+  foreach(source IN LISTS sources)
+    file(STRINGS ${source} hits REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](${pattern})[>\"]")
+    if(hits)
+      list(APPEND failures "${source}: ${hits} (${why})")
+      set(failures ${failures} PARENT_SCOPE)
+    endif()
+  endforeach()
+endfunction()
+
+# Each layer may not include the headers of the layers above it.
+set(above "")
+list(REVERSE layers)
+foreach(layer IN LISTS layers)
+  if(above)
+    string(REPLACE "." "\\." alternatives "${above}")
+    string(REPLACE ";" "|" alternatives "${alternatives}")
+    forbid(${layer} "${alternatives}" "a header of a layer above ${layer}")
+  endif()
+  list(APPEND above ${headers_${layer}})
+endforeach()
+
+forbid(session "nlohmann/[^>\"]*|httplib\\.h|CLI/[^>\"]*" "the session layer is core and threads only")
+forbid(codec "httplib\\.h|CLI/[^>\"]*" "the codec layer knows no HTTP")
+file(GLOB http_sources ${SERVER}/http/*.hpp ${SERVER}/http/*.cpp)
+foreach(source IN LISTS http_sources)
+  get_filename_component(name ${source} NAME)
+  if(NOT name STREQUAL "httplib_include.hpp")
+    file(STRINGS ${source} hits REGEX "^[ \t]*#[ \t]*include[ \t]*<httplib\\.h>")
+    if(hits)
+      list(APPEND failures "${source}: includes <httplib.h> (use httplib_include.hpp: it owns the include order)")
+    endif()
+  endif()
+endforeach()
+
+# The top level holds main.cpp, CMakeLists.txt and the layers' folders only.
+file(GLOB top RELATIVE ${SERVER} ${SERVER}/*)
+list(REMOVE_ITEM top main.cpp CMakeLists.txt session codec http cli)
+if(top)
+  list(APPEND failures "server/ has files outside the layers: ${top}")
+endif()
+
+if(failures)
+  list(JOIN failures "\n  " report)
+  message(FATAL_ERROR "layering violations:\n  ${report}")
+endif()
+message(STATUS "server layers: session ← codec ← http ← cli, no include upward")
