@@ -1,6 +1,7 @@
 // The lil-gui panel: it binds one plain params object and turns edits into partial specs
 // (docs/API.md merge rules: objects merge, arrays replace) handed to the `patch` handler.
 import GUI from 'lil-gui';
+import { mergeSpec } from './spec.js';
 
 const Q_LABELS = ['x', 'vx', 'y', 'vy', 'θ', 'ω'];
 const LOG_Q = [-2, 3]; // sliders move over log10 of the weight: 0.01 … 1000
@@ -181,7 +182,7 @@ function onDisturbance() {
 
 // Keep our copy of the spec current so the next edit (e.g. of another segment) builds on it.
 function edit(patch) {
-  for (const [key, value] of Object.entries(patch)) spec[key] = { ...spec[key], ...value };
+  spec = mergeSpec(spec, patch);
   handlers.patch(patch);
 }
 

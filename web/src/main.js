@@ -2,7 +2,8 @@
 // the scene, the plots and the status bar; panel edits → coalesced PATCHes.
 import './style.css';
 import * as api from './api.js';
-import { Session, mergeSpec } from './session.js';
+import { Session } from './session.js';
+import { mergeSpec } from './spec.js';
 import { RunLog } from './state.js';
 import * as scene from './scene.js';
 import * as plots from './plots.js';
@@ -242,6 +243,7 @@ async function main() {
     scenario: (name) => start(name, {}, app.speed),
     patch: (spec) => {
       session.patch({ spec });
+      app.spec = mergeSpec(app.spec, spec); // the edit shows at once; a rejected one reloads the server's
       scene.showReference(app.spec);
       refreshPlots();
     },

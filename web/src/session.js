@@ -1,19 +1,7 @@
 // One live session on the server: create it, listen to its events, edit it, delete it.
 // Edits are coalesced: at most one PATCH is in flight and the newest value wins.
 import * as api from './api.js';
-
-function isObject(v) {
-  return v !== null && typeof v === 'object' && !Array.isArray(v);
-}
-
-/** The server's merge rule for specs: objects merge key by key, arrays and scalars replace. */
-export function mergeSpec(base, patch) {
-  const out = { ...base };
-  for (const [key, value] of Object.entries(patch)) {
-    out[key] = isObject(value) && isObject(base?.[key]) ? mergeSpec(base[key], value) : value;
-  }
-  return out;
-}
+import { mergeSpec } from './spec.js';
 
 export class Session {
   /**
