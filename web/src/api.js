@@ -1,5 +1,6 @@
 // The only module that knows the server's URLs (see docs/API.md). Every call resolves to parsed
 // JSON or rejects with an ApiError carrying the contract's {code, message, field}.
+import { reconnectDelay } from './retry.js';
 
 export class ApiError extends Error {
   constructor(status, { code, message, field = null }, retryAfter = null) {
@@ -53,7 +54,6 @@ export const command = (id, action, impulse) =>
 export const deleteSession = (id) => request('DELETE', session(id), undefined, { keepalive: true });
 
 const EVENTS = ['frame', 'plan', 'solver', 'status'];
-const RECONNECT_MS = [500, 1000, 2000, 4000];
 
 /**
  * Subscribes to a session's event stream with ONE EventSource at a time.
@@ -87,8 +87,7 @@ export function subscribe(id, handlers) {
       if (closed) return;
       handlers.connection?.('reconnecting');
       if (source.readyState === EventSource.CLOSED) {
-        const delay = RECONNECT_MS[Math.min(attempt++, RECONNECT_MS.length - 1)];
-        timer = setTimeout(open, delay);
+        timer = setTimeout(open, reconnectDelay(attempt++));
       }
     });
   };

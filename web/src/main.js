@@ -4,6 +4,7 @@ import './style.css';
 import * as api from './api.js';
 import { Session } from './session.js';
 import { mergeSpec } from './spec.js';
+import { afterStartFailure } from './retry.js';
 import { RunLog } from './state.js';
 import * as scene from './scene.js';
 import * as plots from './plots.js';
@@ -186,8 +187,9 @@ async function start(scenario, overrides, speed) {
     app.spec = view.spec;
   } catch (err) {
     status.toast('error', status.describe(err, `could not start ${scenario}`));
-    if (err.code === 'session_limit') setTimeout(() => start(scenario, overrides, speed), (err.retryAfter ?? 2) * 1000);
-    else if (Object.keys(overrides).length) start(scenario, {}, speed); // a bad link: fall back to defaults
+    const next = afterStartFailure(err, overrides);
+    if (next.retry === 'same') setTimeout(() => start(scenario, overrides, speed), next.delayMs);
+    if (next.retry === 'defaults') start(scenario, {}, speed); // a bad link: fall back to defaults
     return;
   }
   gui.load(app.spec, { scenario, speed, fresh: true });

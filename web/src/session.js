@@ -2,6 +2,7 @@
 // Edits are coalesced: at most one PATCH is in flight and the newest value wins.
 import * as api from './api.js';
 import { mergeSpec } from './spec.js';
+import { PATCH_RETRY_MS } from './retry.js';
 
 export class Session {
   /**
@@ -84,7 +85,7 @@ export class Session {
       if (err.code === 'too_many_requests') {
         // The server asks us to retry shortly; keep the edit unless a newer one replaced it.
         this.pending = this.pending ? { ...this.pending, patch: mergeSpec(patch, this.pending.patch) } : { patch, editTime };
-        await new Promise((r) => setTimeout(r, 250));
+        await new Promise((r) => setTimeout(r, PATCH_RETRY_MS));
       } else if (id === this.id) {
         this.handlers.failure(err, 'the change was rejected');
       }
