@@ -2,6 +2,7 @@
 // (docs/API.md merge rules: objects merge, arrays replace) handed to the `patch` handler.
 import GUI from 'lil-gui';
 import { mergeSpec } from './spec.js';
+import { firstValue } from './thrust.js';
 
 const Q_LABELS = ['x', 'vx', 'y', 'vy', 'θ', 'ω'];
 const LOG_Q = [-2, 3]; // sliders move over log10 of the weight: 0.01 … 1000
@@ -130,10 +131,9 @@ export function load(nextSpec, { scenario, speed, fresh = false } = {}) {
   controls.target.show(editable && Boolean(target));
   if (target) [params.targetX, params.targetY, params.targetTheta] = [target[0], target[2], target[4]];
 
-  const first = (v) => (Array.isArray(v) ? v[0] : v);
   params.limits = ctl.u_min !== null || ctl.u_max !== null;
-  if (ctl.u_min !== null) params.uMin = first(ctl.u_min);
-  if (ctl.u_max !== null) params.uMax = first(ctl.u_max);
+  if (ctl.u_min !== null) params.uMin = firstValue(ctl.u_min);
+  if (ctl.u_max !== null) params.uMax = firstValue(ctl.u_max);
 
   const d = spec.disturbance;
   Object.assign(params, { disturbance: d.enabled, magnitude: d.magnitude, period: d.period_steps, seed: d.seed });

@@ -5,6 +5,8 @@ import * as api from './api.js';
 import { Session } from './session.js';
 import { mergeSpec } from './spec.js';
 import { afterStartFailure } from './retry.js';
+import { thrustLines } from './thrust.js';
+import { specBounds } from './bounds.js';
 import { RunLog } from './state.js';
 import * as scene from './scene.js';
 import * as plots from './plots.js';
@@ -45,20 +47,8 @@ const session = new Session({
 });
 
 function refreshPlots() {
-  const model = app.spec?.model;
-  const ctl = app.spec?.controller;
-  const first = (v) => (Array.isArray(v) ? v[0] : v);
-  plots.update({
-    log,
-    live: app.run?.status === 'running',
-    limits: {
-      hover: model ? (model.mass * model.gravity) / 2 : null,
-      uMin: first(ctl?.u_min ?? null),
-      uMax: first(ctl?.u_max ?? null),
-    },
-    cost: app.cost,
-    solves: app.solves,
-  });
+  const live = app.run?.status === 'running';
+  plots.update({ log, live, limits: thrustLines(app.spec), cost: app.cost, solves: app.solves });
 }
 
 // After the log was cleared: an empty trail and charts.
@@ -162,17 +152,6 @@ async function onFailure(err, what) {
   }
 }
 
-function bounds(spec) {
-  const points = [[spec.initial_state[0], spec.initial_state[2]]];
-  const ref = spec.reference;
-  if (ref.type === 'circle') points.push([-ref.radius, -ref.radius], [ref.radius, ref.radius]);
-  if (ref.target) points.push([ref.target[0], ref.target[2]]);
-  for (const s of spec.controller.schedule ?? []) points.push([s.target[0], s.target[2]]);
-  const xs = points.map((p) => p[0]);
-  const ys = points.map((p) => p[1]);
-  return [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)];
-}
-
 async function start(scenario, overrides, speed) {
   Object.assign(app, { scenario, overrides, speed, plan: null, run: null });
   app.cost = { version: app.cost.version + 1, revision: null, iterations: [], costs: [] };
@@ -195,7 +174,7 @@ async function start(scenario, overrides, speed) {
   gui.load(app.spec, { scenario, speed, fresh: true });
   scene.setVehicleModel(app.spec.model.arm);
   scene.showReference(app.spec);
-  scene.frame(bounds(app.spec));
+  scene.frame(specBounds(app.spec));
   writeUrlState(app);
   refreshPlots();
 }
