@@ -33,6 +33,13 @@ export function toJson(log, { spec, plan }) {
   });
 }
 
+/** Saves the run as quadlab-<scenario>-<ISO time>.json or .csv. */
+export function exportRun(kind, log, app, now = new Date()) {
+  const name = `quadlab-${app.scenario}-${now.toISOString().replace(/[:.]/g, '-')}`;
+  if (kind === 'csv') download(`${name}.csv`, toCsv(log), 'text/csv');
+  else download(`${name}.json`, toJson(log, app), 'application/json');
+}
+
 export function download(filename, text, type) {
   const url = URL.createObjectURL(new Blob([text], { type }));
   const a = Object.assign(document.createElement('a'), { href: url, download: filename });

@@ -32,6 +32,12 @@ const real = (log10) => Number((10 ** log10).toPrecision(3));
 const fmt = (v) => (v >= 100 ? v.toFixed(0) : v >= 10 ? v.toFixed(1) : v >= 0.1 ? v.toFixed(2) : v.toPrecision(2));
 const clampLog = (v, [lo, hi]) => Math.min(hi, Math.max(lo, v > 0 ? Math.log10(v) : lo));
 
+// The push button: 1 m/s in a random direction, enough to see the controller recover.
+function randomImpulse() {
+  const a = Math.random() * 2 * Math.PI;
+  return [Math.cos(a), Math.sin(a), 0];
+}
+
 function logSlider(folder, key, range, label, onChange) {
   const c = folder.add(params, key, range[0], range[1], 0.01).onChange(onChange);
   c.domElement.classList.add('log-slider'); // its number box (log10) is hidden by CSS
@@ -39,7 +45,7 @@ function logSlider(folder, key, range, label, onChange) {
   return c;
 }
 
-/** handlers: scenario(name), patch(partialSpec), speed(v), command(action), push(), follow(on),
+/** handlers: scenario(name), patch(partialSpec), speed(v), command(action), push(impulse), follow(on),
  *  exportRun('json'|'csv'), copyLink(). */
 export function init(container, guiHandlers) {
   handlers = guiHandlers;
@@ -79,7 +85,7 @@ export function init(container, guiHandlers) {
     pause: () => handlers.command('pause'),
     reset: () => handlers.command('reset'),
     step: () => handlers.command('step'),
-    push: () => handlers.push(),
+    push: () => handlers.push(randomImpulse()),
     exportJson: () => handlers.exportRun('json'),
     exportCsv: () => handlers.exportRun('csv'),
     copyLink: () => handlers.copyLink(),

@@ -1,49 +1,53 @@
 // Wires the page together: the URL's settings → a live session → its events into the run log,
-// the scene, the plots and the status bar; panel edits → coalesced PATCHes.
+// the page state (app.js), the scene, the plots and the status bar; panel edits → coalesced PATCHes.
 import './style.css';
 import * as api from './api.js';
+import {
+  createApp, patchAccepted, planArrived, planRendered, solverProgress, specEdited, starting, withMetrics,
+} from './app.js';
 import { Session } from './session.js';
+import { RunLog } from './state.js';
 import { mergeSpec } from './spec.js';
-import { afterStartFailure } from './retry.js';
 import { thrustLines } from './thrust.js';
 import { specBounds } from './bounds.js';
-import { RunLog } from './state.js';
+import { afterStartFailure } from './retry.js';
 import * as scene from './scene.js';
 import * as plots from './plots.js';
 import * as gui from './gui.js';
 import * as status from './status.js';
-import { readUrlState, writeUrlState } from './url.js';
-import { toCsv, toJson, download } from './export.js';
+import { copyLink, linkedStart, readUrlState, writeUrlState } from './url.js';
+import { exportRun } from './export.js';
 
 const log = new RunLog();
-const app = {
-  scenario: 'hover',
-  speed: 1,
-  overrides: {}, // accepted edits on top of the scenario defaults: what the URL stores
-  spec: null, // the session's resolved spec
-  plan: null,
-  run: null, // the latest status event
-  cost: { version: 0, revision: null, iterations: [], costs: [] },
-  solves: { version: 0, revisions: [], ms: [] },
-  edits: new Map(), // revision → time of the edit that produced it (for the latency figure)
-  drawn: { revision: -1, time: 0 }, // the newest plan on screen
-  warned: new Set(), // revisions whose non-converged status was already announced
-  metrics: { planLatency: [], firstFrameMs: null, fps: 0, solverEvents: 0, frameEvents: 0 },
-};
+let app = createApp();
 
 const session = new Session({
   view: (view) => status.showRun(view, log.dropped),
   frame: onFrame,
   plan: onPlan,
-  solver: onSolver,
-  status: onStatus,
+  solver: (ev) => {
+    app = solverProgress(app, ev);
+    status.showSolving(ev);
+    refreshPlots();
+  },
+  status: (run) => {
+    const changed = run.status !== app.run?.status;
+    app = { ...app, run };
+    status.showRun(run, log.dropped);
+    if (changed) refreshPlots(); // rolling window while running, whole run otherwise
+  },
   serverError: (e) => status.toast('error', `Re-solve of revision ${e.revision} failed: ${e.message}`),
   connection: (state) => {
     if (state === 'open') log.expectReplay();
     status.setConnection(state);
   },
   failure: onFailure,
-  patched: onPatched,
+  patched: (patch, revision, editTime) => {
+    const accepted = patchAccepted(app, patch, revision, editTime);
+    app = accepted.app;
+    writeUrlState(app);
+    if (accepted.pending) status.showPending(revision); // the plan may be on screen already
+  },
 });
 
 function refreshPlots() {
@@ -58,7 +62,7 @@ function redrawRun() {
 }
 
 function onFrame(frame) {
-  app.metrics.frameEvents++;
+  app = withMetrics(app, { frameEvents: app.metrics.frameEvents + 1 });
   log.add(frame);
   const last = log.last;
   if (!last) return;
@@ -69,72 +73,21 @@ function onFrame(frame) {
   if (app.run) status.showRun({ ...app.run, t: last.t, step: last.n }, log.dropped);
 }
 
-// A speed-only PATCH re-announces the flying plan under the new revision: not a new solve.
-const sameSolve = (a, b) => a && a.cost === b.cost && a.solve_ms === b.solve_ms && a.iterations === b.iterations;
-
 function onPlan(plan) {
-  const resent = sameSolve(app.plan?.solver, plan.solver);
-  app.plan = plan;
+  const { app: next, warning } = planArrived(app, plan);
+  app = next;
   if (plan.z?.length) scene.showPlan(plan);
-  const history = plan.solver.cost_history ?? [];
-  app.cost = { version: app.cost.version + 1, revision: plan.revision, iterations: history.map((_, i) => i), costs: history };
-  // One point per revision: a reconnect resends the current plan.
-  const { revisions, ms } = app.solves;
-  if (revisions.at(-1) === plan.revision) ms[ms.length - 1] = plan.solver.solve_ms;
-  else if (!resent && !(revisions.at(-1) > plan.revision)) {
-    revisions.push(plan.revision);
-    ms.push(plan.solver.solve_ms);
-  }
-  app.solves.version++;
   status.showSolver(plan);
-  if (plan.solver.status !== 'converged' && !app.warned.has(plan.revision)) {
-    app.warned.add(plan.revision);
-    status.toast('warn', `${plan.controller} did not converge (revision ${plan.revision}): ${plan.solver.status} after ${plan.solver.iterations} iterations`);
-  }
+  if (warning) status.toast('warn', warning);
   refreshPlots();
 }
 
-// Live iLQR progress: the cost chart grows while the solver works.
-function onSolver(ev) {
-  app.metrics.solverEvents++;
-  if (ev.revision !== app.cost.revision || ev.iteration <= (app.cost.iterations.at(-1) ?? -1)) {
-    app.cost = { version: app.cost.version, revision: ev.revision, iterations: [], costs: [] };
-  }
-  app.cost.iterations.push(ev.iteration);
-  app.cost.costs.push(ev.cost);
-  app.cost.version++;
-  status.showSolving(ev);
+// The panel, the reference and the thrust lines show this spec.
+function showSpec(spec, panel = {}) {
+  app = { ...app, spec };
+  gui.load(spec, panel);
+  scene.showReference(spec);
   refreshPlots();
-}
-
-function onStatus(run) {
-  const changed = run.status !== app.run?.status;
-  app.run = run;
-  status.showRun(run, log.dropped);
-  if (changed) refreshPlots(); // rolling window while running, whole run otherwise
-}
-
-function onPlanDrawn(revision, time) {
-  app.drawn = { revision, time };
-  for (const [rev, editTime] of app.edits) {
-    if (rev > revision) continue;
-    app.metrics.planLatency.push({ scenario: app.scenario, revision: rev, ms: time - editTime });
-    app.edits.delete(rev);
-  }
-}
-
-function onPatched(patch, revision, editTime) {
-  if (patch.spec) app.overrides = mergeSpec(app.overrides, patch.spec);
-  if (patch.speed) app.speed = patch.speed;
-  writeUrlState(app);
-  if (!patch.spec) return;
-  // The plan may have been drawn before the PATCH's answer arrived.
-  if (app.plan && app.plan.revision < revision) status.showPending(revision);
-  if (app.drawn.revision >= revision) {
-    app.metrics.planLatency.push({ scenario: app.scenario, revision, ms: app.drawn.time - editTime });
-  } else {
-    app.edits.set(revision, editTime);
-  }
 }
 
 async function onFailure(err, what) {
@@ -142,28 +95,19 @@ async function onFailure(err, what) {
   if (err.code === 'not_found') return start(app.scenario, app.overrides, app.speed); // session lost
   // A rejected edit changed nothing on the server: show the server's truth again.
   try {
-    const view = await api.getSession(session.id);
-    app.spec = view.spec;
-    gui.load(view.spec);
-    scene.showReference(view.spec);
-    refreshPlots();
+    showSpec((await api.getSession(session.id)).spec);
   } catch (e) {
     status.toast('error', status.describe(e, 'could not reload the session'));
   }
 }
 
 async function start(scenario, overrides, speed) {
-  Object.assign(app, { scenario, overrides, speed, plan: null, run: null });
-  app.cost = { version: app.cost.version + 1, revision: null, iterations: [], costs: [] };
-  app.solves = { version: app.solves.version + 1, revisions: [], ms: [] };
-  app.edits.clear();
-  app.drawn = { revision: -1, time: 0 };
+  app = starting(app, { scenario, overrides, speed });
   log.clear();
   redrawRun();
+  let view;
   try {
-    const view = await session.start(mergeSpec({ scenario }, overrides), speed);
-    if (!view) return; // overtaken by a newer start
-    app.spec = view.spec;
+    view = await session.start(mergeSpec({ scenario }, overrides), speed);
   } catch (err) {
     status.toast('error', status.describe(err, `could not start ${scenario}`));
     const next = afterStartFailure(err, overrides);
@@ -171,60 +115,27 @@ async function start(scenario, overrides, speed) {
     if (next.retry === 'defaults') start(scenario, {}, speed); // a bad link: fall back to defaults
     return;
   }
-  gui.load(app.spec, { scenario, speed, fresh: true });
-  scene.setVehicleModel(app.spec.model.arm);
-  scene.showReference(app.spec);
-  scene.frame(specBounds(app.spec));
+  if (!view) return; // overtaken by a newer start
+  scene.setVehicleModel(view.spec.model.arm);
+  scene.frame(specBounds(view.spec));
+  showSpec(view.spec, { scenario, speed, fresh: true });
   writeUrlState(app);
-  refreshPlots();
-}
-
-function pushRandom() {
-  // 1 m/s in a random direction: enough to see the controller recover.
-  const a = Math.random() * 2 * Math.PI;
-  session.command('push', [Math.cos(a), Math.sin(a), 0]);
-}
-
-function exportRun(kind) {
-  const name = `quadlab-${app.scenario}-${new Date().toISOString().replace(/[:.]/g, '-')}`;
-  if (kind === 'csv') download(`${name}.csv`, toCsv(log), 'text/csv');
-  else download(`${name}.json`, toJson(log, app), 'application/json');
-}
-
-async function copyLink() {
-  try {
-    await navigator.clipboard.writeText(window.location.href);
-    status.toast('info', 'Link copied: it reopens this run with these settings.');
-  } catch {
-    status.toast('info', `Copy this link: ${window.location.href}`);
-  }
-}
-
-function sampleFps() {
-  let last = scene.stats().renders;
-  setInterval(() => {
-    const now = scene.stats().renders;
-    app.metrics.fps = now - last;
-    last = now;
-  }, 1000);
 }
 
 async function main() {
   status.init(document);
-  window.addEventListener('error', (e) => status.toast('error', `Unexpected error: ${e.message}`));
-  window.addEventListener('unhandledrejection', (e) => status.toast('error', `Unexpected error: ${e.reason?.message ?? e.reason}`));
-
-  scene.init(document.querySelector('#scene'), { onPush: (impulse) => session.command('push', impulse),
-    onPlanDrawn,
+  scene.init(document.querySelector('#scene'), {
+    onPush: (impulse) => session.command('push', impulse),
+    onPlanDrawn: (revision, time) => { app = planRendered(app, revision, time); },
     // The first streamed frame is on screen once the render after its pose has run.
-    onVehicleDrawn: (time) => { app.metrics.firstFrameMs ??= time; },
+    onVehicleDrawn: (time) => { app = withMetrics(app, { firstFrameMs: app.metrics.firstFrameMs ?? time }); },
   });
   plots.init(document);
   gui.init(document.querySelector('#controls'), {
     scenario: (name) => start(name, {}, app.speed),
     patch: (spec) => {
       session.patch({ spec });
-      app.spec = mergeSpec(app.spec, spec); // the edit shows at once; a rejected one reloads the server's
+      app = specEdited(app, spec);
       scene.showReference(app.spec);
       refreshPlots();
     },
@@ -235,13 +146,13 @@ async function main() {
       // Paused, the new run may send no step yet: drop the old one now.
       if (view && action === 'reset' && log.afterResetAnswered(view.step)) redrawRun();
     },
-    push: pushRandom,
+    push: (impulse) => session.command('push', impulse),
     follow: scene.setFollow,
-    exportRun,
-    copyLink,
+    exportRun: (kind) => exportRun(kind, log, app),
+    copyLink: async () => status.toast('info', await copyLink()),
   });
   window.addEventListener('pagehide', () => session.stop());
-  sampleFps();
+  scene.sampleFps((fps) => { app = withMetrics(app, { fps }); });
 
   let wanted = { scenario: null, speed: 1, overrides: {} };
   try {
@@ -250,14 +161,11 @@ async function main() {
     status.toast('error', err.message);
   }
   try {
-    const { scenarios } = await api.scenarios();
-    gui.setScenarios(scenarios.map((s) => s.name));
-    const names = scenarios.map((s) => s.name);
-    if (wanted.scenario && !names.includes(wanted.scenario)) {
-      status.toast('error', `Unknown scenario "${wanted.scenario}" in the link; showing ${names[0]}.`);
-      wanted = { ...wanted, scenario: null, overrides: {} };
-    }
-    await start(wanted.scenario ?? (names.includes('hover') ? 'hover' : names[0]), wanted.overrides, wanted.speed);
+    const names = (await api.scenarios()).scenarios.map((s) => s.name);
+    gui.setScenarios(names);
+    const first = linkedStart(wanted, names);
+    if (first.warning) status.toast('error', first.warning);
+    await start(first.scenario, first.overrides, first.speed);
   } catch (err) {
     status.toast('error', status.describe(err, 'could not load the scenarios'));
   }
@@ -265,15 +173,9 @@ async function main() {
 
 // Debug and test hooks: read-only views of what the page holds.
 window.__quadlab = {
-  app,
-  log,
-  get sessionId() {
-    return session.id;
-  },
-  params: gui.params,
-  worldToClient: scene.worldToClient,
-  sceneStats: scene.stats,
-  plotLengths: plots.lengths,
+  get app() { return app; },
+  get sessionId() { return session.id; },
+  log, params: gui.params, worldToClient: scene.worldToClient, sceneStats: scene.stats, plotLengths: plots.lengths,
 };
 
 main();

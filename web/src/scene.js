@@ -286,3 +286,12 @@ function onPointerUp(event) {
 }
 
 export const stats = () => ({ ...counters });
+
+/** Calls onFps(renders in the last second) once a second. */
+export function sampleFps(onFps) {
+  let last = counters.renders;
+  setInterval(() => {
+    onFps(counters.renders - last);
+    last = counters.renders;
+  }, 1000);
+}

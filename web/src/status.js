@@ -3,7 +3,11 @@
 const TOAST_MS = { info: 4000, warn: 10000, error: 15000 };
 let el = {};
 
+/** root: the document. Uncaught errors and rejections become toasts too. */
 export function init(root) {
+  const win = root.defaultView;
+  win.addEventListener('error', (e) => toast('error', `Unexpected error: ${e.message}`));
+  win.addEventListener('unhandledrejection', (e) => toast('error', `Unexpected error: ${e.reason?.message ?? e.reason}`));
   el = {
     run: root.querySelector('#status-run'),
     solver: root.querySelector('#status-solver'),

@@ -30,3 +30,26 @@ export function writeUrlState(settings) {
   // replaceState: slider drags should not flood the back button.
   window.history.replaceState(null, '', urlFor(settings));
 }
+
+/**
+ * What to start for the settings a link asked for, given the server's scenario names: the linked
+ * scenario if it exists, else hover (or the first). Returns {scenario, overrides, speed, warning}.
+ */
+export function linkedStart(wanted, names) {
+  const fallback = names.includes('hover') ? 'hover' : names[0];
+  if (!wanted.scenario) return { ...wanted, scenario: fallback, warning: null };
+  if (names.includes(wanted.scenario)) return { ...wanted, warning: null };
+  // A link from another server version: its overrides may not fit the scenario shown instead.
+  const warning = `Unknown scenario "${wanted.scenario}" in the link; showing ${fallback}.`;
+  return { ...wanted, scenario: fallback, overrides: {}, warning };
+}
+
+/** Copies the page's link to the clipboard; resolves to what to tell the user. */
+export async function copyLink(href = window.location.href) {
+  try {
+    await navigator.clipboard.writeText(href);
+    return 'Link copied: it reopens this run with these settings.';
+  } catch {
+    return `Copy this link: ${href}`;
+  }
+}
