@@ -1,0 +1,27 @@
+// The camera box for the scenarios' own geometry (from `quadlab scenarios`), worked by hand.
+import assert from 'node:assert/strict';
+import { test } from 'node:test';
+import { specBounds } from '../../web/src/bounds.js';
+
+const zero = [0, 0, 0, 0, 0, 0];
+const at = (x, y) => [x, 0, y, 0, 0, 0];
+const spec = ({ start = zero, reference = { type: 'setpoint', target: zero }, schedule } = {}) => ({
+  initial_state: start, reference, controller: schedule ? { schedule } : {},
+});
+
+test('hover: everything is at the origin', () => {
+  assert.deepEqual(specBounds(spec()), [0, 0, 0, 0]);
+});
+
+test('circle: started at (1, 0) on the 1 m circle around the origin', () => {
+  assert.deepEqual(specBounds(spec({ start: at(1, 0), reference: { type: 'circle', radius: 1, target: zero } })), [-1, -1, 1, 1]);
+});
+
+test('flip: segment targets (0, 0), (1.5, 3), (3, 0)', () => {
+  const schedule = [at(0, 0), at(1.5, 3), at(3, 0)].map((target) => ({ target }));
+  assert.deepEqual(specBounds(spec({ reference: { type: 'schedule', target: zero }, schedule })), [0, 0, 3, 3]);
+});
+
+test('a setpoint below-right of the start: x from the start, y from the target', () => {
+  assert.deepEqual(specBounds(spec({ start: at(-0.5, 1), reference: { type: 'setpoint', target: at(2, -1) } })), [-0.5, -1, 2, 1]);
+});
