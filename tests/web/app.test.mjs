@@ -26,7 +26,8 @@ test('starting a session forgets the old plan, run and charts, and the charts re
 });
 
 test('a plan that did not converge is announced once per revision', () => {
-  let app = createApp();
+  const initial = createApp();
+  let app = initial;
   const warnings = [];
   for (const p of [plan(1, 'max_iterations'), plan(1, 'max_iterations'), plan(2), plan(3, 'diverged')]) {
     const out = planArrived(app, deepFreeze(p));
@@ -38,7 +39,7 @@ test('a plan that did not converge is announced once per revision', () => {
     'ilqr did not converge (revision 3): diverged after 40 iterations',
   ]);
   assert.deepEqual(app.solves.revisions, [1, 2, 3]);
-  assert.equal(createApp().warned.size, 0);
+  assert.equal(initial.warned.size, 0, 'the announced revisions are a new set, not the input\'s');
 });
 
 test('solver events are counted and grow the cost chart', () => {
@@ -54,6 +55,7 @@ test('an accepted edit: overrides merge, the URL\'s speed follows, latency is ta
   let out = patchAccepted(app, { spec: { controller: { Q: [1, 1, 1, 1, 1, 1] } } }, 5, 1000);
   assert.deepEqual(out.app.overrides, { controller: { R: [1, 1], Q: [1, 1, 1, 1, 1, 1] } });
   assert.equal(out.pending, true, 'revision 5 is newer than the plan held (4)');
+  assert.equal(patchAccepted({ ...app, plan: plan(5) }, { spec: {} }, 5, 1000).pending, false, 'its plan came first');
   app = planRendered(out.app, 5, 1250);
   assert.deepEqual(app.metrics.planLatency, [{ scenario: 'flip', revision: 5, ms: 250 }]);
   out = patchAccepted(app, { speed: 2 }, 6, 1300);

@@ -5,7 +5,8 @@ import { specBounds } from '../../web/src/bounds.js';
 
 const zero = [0, 0, 0, 0, 0, 0];
 const at = (x, y) => [x, 0, y, 0, 0, 0];
-const spec = ({ start = zero, reference = { type: 'setpoint', target: zero }, schedule } = {}) => ({
+// Every reference carries a radius (`quadlab scenarios`); only a circle's counts.
+const spec = ({ start = zero, reference = { type: 'setpoint', target: zero, radius: 1 }, schedule } = {}) => ({
   initial_state: start, reference, controller: schedule ? { schedule } : {},
 });
 
@@ -17,9 +18,11 @@ test('circle: started at (1, 0) on the 1 m circle around the origin', () => {
   assert.deepEqual(specBounds(spec({ start: at(1, 0), reference: { type: 'circle', radius: 1, target: zero } })), [-1, -1, 1, 1]);
 });
 
-test('flip: segment targets (0, 0), (1.5, 3), (3, 0)', () => {
-  const schedule = [at(0, 0), at(1.5, 3), at(3, 0)].map((target) => ({ target }));
-  assert.deepEqual(specBounds(spec({ reference: { type: 'schedule', target: zero }, schedule })), [0, 0, 3, 3]);
+test('flip: segment targets (0, 0), (1.5, 3), (3, 0); and a schedule that is not symmetric in x and y', () => {
+  const schedule = (points) => points.map(([x, y]) => ({ target: at(x, y) }));
+  const reference = { type: 'schedule', target: zero, radius: 1 };
+  assert.deepEqual(specBounds(spec({ reference, schedule: schedule([[0, 0], [1.5, 3], [3, 0]]) })), [0, 0, 3, 3]);
+  assert.deepEqual(specBounds(spec({ reference, schedule: schedule([[-1, 2], [0.5, -0.5]]) })), [-1, -0.5, 0.5, 2]);
 });
 
 test('a setpoint below-right of the start: x from the start, y from the target', () => {

@@ -13,8 +13,8 @@ test('one solve-time point per revision (worked by hand)', () => {
     [plan(0, 10, 5.5), [[0], [5.5]]], // resent for the same revision (reconnect): its time is replaced
     [plan(1, 10, 5.5), [[0], [5.5]]], // a speed-only PATCH re-announces the same solve: no point
     [plan(2, 8, 7), [[0, 2], [5.5, 7]]], // a new solve
-    [plan(1, 9, 6), [[0, 2], [5.5, 7]]], // an older revision arriving late: no point
     [plan(3, 8, 7, 4), [[0, 2, 3], [5.5, 7, 7]]], // same cost and time but other iterations: a new solve
+    [plan(1, 9, 6), [[0, 2, 3], [5.5, 7, 7]]], // an older revision arriving late: no point
   ];
   let solves = emptySolves(0);
   let previous = null;
@@ -36,8 +36,10 @@ test('live iterations grow the cost chart; a new revision or a restarted count s
   const events = [
     [{ revision: 1, iteration: 0, cost: 50 }, [0], [50]],
     [{ revision: 1, iteration: 1, cost: 20 }, [0, 1], [50, 20]],
-    [{ revision: 1, iteration: 0, cost: 45 }, [0], [45]], // the count went back: another solve under the same revision
-    [{ revision: 2, iteration: 1, cost: 30 }, [1], [30]], // another revision's solve
+    [{ revision: 1, iteration: 1, cost: 45 }, [1], [45]], // the count did not advance: another solve of the same revision
+    [{ revision: 1, iteration: 0, cost: 47 }, [0], [47]], // nor here
+    [{ revision: 1, iteration: 1, cost: 21 }, [0, 1], [47, 21]],
+    [{ revision: 2, iteration: 2, cost: 30 }, [2], [30]], // another revision's solve
   ];
   let cost = emptyCost(0);
   events.forEach(([ev, iterations, costs], i) => {
