@@ -7,7 +7,7 @@ import { PATCH_RETRY_MS } from './retry.js';
 export class Session {
   /**
    * handlers: frame, plan, solver, status, serverError (the stream's `error` events),
-   * connection(state), view(sessionView), failure(ApiError, what), patched(revision, editTime).
+   * connection(state), view(sessionView), failure(ApiError, what), patched(patch, revision, editTime).
    */
   constructor(handlers) {
     this.handlers = handlers;
