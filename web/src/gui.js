@@ -1,6 +1,8 @@
 // The lil-gui panel: it binds one plain params object and turns edits into partial specs
 // (docs/API.md merge rules: objects merge, arrays replace) handed to the `patch` handler.
 import GUI from 'lil-gui';
+import { mergeSpec } from './spec.js';
+import { firstValue } from './thrust.js';
 
 const Q_LABELS = ['x', 'vx', 'y', 'vy', 'θ', 'ω'];
 const LOG_Q = [-2, 3]; // sliders move over log10 of the weight: 0.01 … 1000
@@ -30,6 +32,12 @@ const real = (log10) => Number((10 ** log10).toPrecision(3));
 const fmt = (v) => (v >= 100 ? v.toFixed(0) : v >= 10 ? v.toFixed(1) : v >= 0.1 ? v.toFixed(2) : v.toPrecision(2));
 const clampLog = (v, [lo, hi]) => Math.min(hi, Math.max(lo, v > 0 ? Math.log10(v) : lo));
 
+// The push button: 1 m/s in a random direction, enough to see the controller recover.
+function randomImpulse() {
+  const a = Math.random() * 2 * Math.PI;
+  return [Math.cos(a), Math.sin(a), 0];
+}
+
 function logSlider(folder, key, range, label, onChange) {
   const c = folder.add(params, key, range[0], range[1], 0.01).onChange(onChange);
   c.domElement.classList.add('log-slider'); // its number box (log10) is hidden by CSS
@@ -37,7 +45,7 @@ function logSlider(folder, key, range, label, onChange) {
   return c;
 }
 
-/** handlers: scenario(name), patch(partialSpec), speed(v), command(action), push(), follow(on),
+/** handlers: scenario(name), patch(partialSpec), speed(v), command(action), push(impulse), follow(on),
  *  exportRun('json'|'csv'), copyLink(). */
 export function init(container, guiHandlers) {
   handlers = guiHandlers;
@@ -77,7 +85,7 @@ export function init(container, guiHandlers) {
     pause: () => handlers.command('pause'),
     reset: () => handlers.command('reset'),
     step: () => handlers.command('step'),
-    push: () => handlers.push(),
+    push: () => handlers.push(randomImpulse()),
     exportJson: () => handlers.exportRun('json'),
     exportCsv: () => handlers.exportRun('csv'),
     copyLink: () => handlers.copyLink(),
@@ -129,10 +137,9 @@ export function load(nextSpec, { scenario, speed, fresh = false } = {}) {
   controls.target.show(editable && Boolean(target));
   if (target) [params.targetX, params.targetY, params.targetTheta] = [target[0], target[2], target[4]];
 
-  const first = (v) => (Array.isArray(v) ? v[0] : v);
   params.limits = ctl.u_min !== null || ctl.u_max !== null;
-  if (ctl.u_min !== null) params.uMin = first(ctl.u_min);
-  if (ctl.u_max !== null) params.uMax = first(ctl.u_max);
+  if (ctl.u_min !== null) params.uMin = firstValue(ctl.u_min);
+  if (ctl.u_max !== null) params.uMax = firstValue(ctl.u_max);
 
   const d = spec.disturbance;
   Object.assign(params, { disturbance: d.enabled, magnitude: d.magnitude, period: d.period_steps, seed: d.seed });
@@ -181,7 +188,7 @@ function onDisturbance() {
 
 // Keep our copy of the spec current so the next edit (e.g. of another segment) builds on it.
 function edit(patch) {
-  for (const [key, value] of Object.entries(patch)) spec[key] = { ...spec[key], ...value };
+  spec = mergeSpec(spec, patch);
   handlers.patch(patch);
 }
 

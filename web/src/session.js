@@ -1,24 +1,13 @@
 // One live session on the server: create it, listen to its events, edit it, delete it.
 // Edits are coalesced: at most one PATCH is in flight and the newest value wins.
 import * as api from './api.js';
-
-function isObject(v) {
-  return v !== null && typeof v === 'object' && !Array.isArray(v);
-}
-
-/** The server's merge rule for specs: objects merge key by key, arrays and scalars replace. */
-export function mergeSpec(base, patch) {
-  const out = { ...base };
-  for (const [key, value] of Object.entries(patch)) {
-    out[key] = isObject(value) && isObject(base?.[key]) ? mergeSpec(base[key], value) : value;
-  }
-  return out;
-}
+import { mergeSpec } from './spec.js';
+import { PATCH_RETRY_MS } from './retry.js';
 
 export class Session {
   /**
    * handlers: frame, plan, solver, status, serverError (the stream's `error` events),
-   * connection(state), view(sessionView), failure(ApiError, what), patched(revision, editTime).
+   * connection(state), view(sessionView), failure(ApiError, what), patched(patch, revision, editTime).
    */
   constructor(handlers) {
     this.handlers = handlers;
@@ -96,7 +85,7 @@ export class Session {
       if (err.code === 'too_many_requests') {
         // The server asks us to retry shortly; keep the edit unless a newer one replaced it.
         this.pending = this.pending ? { ...this.pending, patch: mergeSpec(patch, this.pending.patch) } : { patch, editTime };
-        await new Promise((r) => setTimeout(r, 250));
+        await new Promise((r) => setTimeout(r, PATCH_RETRY_MS));
       } else if (id === this.id) {
         this.handlers.failure(err, 'the change was rejected');
       }
