@@ -264,13 +264,26 @@ class IlqrSolver {
     V_N.Vx = p.q[N_].cwiseProduct(sol_.z[N_] - p.z_des[N_]);
     if constexpr (kHasEulerPath) {
       if (euler_) {
-        const auto stage_at = [&](int n) {
-          EulerLqStage s;
-          s.AB = dynamics_.euler_jacobians(sol_.u[n], sc_[n]);
-          cost_terms(n, s);
-          return s;
-        };
-        return riccati_sweep(N_, stage_at, V_N, mu_, limited, sol_.K, sol_.k);
+        // The sweep with each stage's A, B and cost derivatives formed in place (no stage array).
+        const Mat2 R = p.r.asDiagonal();
+        SweepResult result;
+        Value V = V_N;
+        const Vec2 no_min = Vec2::Constant(-INFINITY), no_max = Vec2::Constant(INFINITY);
+        for (int n = N_ - 1; n >= 0; --n) {
+          const Vec2& u = sol_.u[n];
+          const EulerJacobians AB = dynamics_.euler_jacobians(u, sc_[n]);
+          const Vec6 lz = p.q[n].cwiseProduct(sol_.z[n] - p.z_des[n]);
+          const Vec2 lu = p.r.cwiseProduct(u - p.u_ref);
+          const Vec2 du_min = limited ? Vec2(p.u_min - u) : no_min;
+          const Vec2 du_max = limited ? Vec2(p.u_max - u) : no_max;
+          if (!euler_riccati_step(AB, p.q[n], lz, R, lu, nullptr, mu_, limited, du_min, du_max, V, sol_.K[n],
+                                  sol_.k[n], result)) {
+            result.ok = false;
+            result.failed_stage = n;
+            return result;
+          }
+        }
+        return result;
       }
     }
     return riccati_sweep(stages_, V_N, mu_, limited, sol_.K, sol_.k);

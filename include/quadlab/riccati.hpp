@@ -37,8 +37,8 @@ struct SweepResult {
   double dV_quadratic = 0.0;  // Σ ½ kᵀQuu k
 };
 
-// A stage of iLQR on the Euler quadrotor: the LqStage fields with A, B in structured form and no
-// defect (iLQR linearises about its own rollout, so c = 0).
+// A stage on the Euler quadrotor: the LqStage fields with A, B in structured form. iLQR
+// linearises about its own rollout (no defect); TV-LQR sets `affine` and the defect c.
 struct EulerLqStage {
   EulerJacobians AB;
   Vec6 q = Vec6::Zero();
@@ -47,6 +47,8 @@ struct EulerLqStage {
   Vec2 lu = Vec2::Zero();
   Vec2 du_min = Vec2::Constant(-INFINITY);
   Vec2 du_max = Vec2::Constant(INFINITY);
+  bool affine = false;  // c is non-zero
+  Vec6 c = Vec6::Zero();
 };
 
 // The dynamics part of the stage's Q-function, from V at n+1:
@@ -72,89 +74,184 @@ inline void expand(const LqStage& s, const Value& V, QExpansion& Q) {
   Q.Qu.noalias() = s.B.transpose() * v;
 }
 
-// Right-multiplication by the structured A adds scaled columns: (MA).col(j) = M.col(j) + Σᵢ A(i,j) M.col(i)
-// over the off-diagonal A(i,j). Columns ω, θ, vy, vx in that order, so every source column is unchanged.
-inline void times_A(const EulerJacobians& J, Mat6& M) {
-  M.col(kOmega) += J.dt * M.col(kTheta);
-  M.col(kTheta) += J.A_vx_theta * M.col(kVx) + J.A_vy_theta * M.col(kVy);
-  M.col(kVy) += J.dt * M.col(kY);
-  M.col(kVx) += J.dt * M.col(kX);
-}
-
-// Closed-form products for the Euler quadrotor (model.hpp, EulerJacobians). With B = [β + γ, β − γ],
-// β = B_vx e_vx + B_vy e_vy, γ = B_omega e_ω, every product with B is two sparse dot products.
-inline void expand(const EulerLqStage& s, const Value& V, QExpansion& Q) {
-  const EulerJacobians& J = s.AB;
-  const Mat6& P = V.Vxx;
-  Mat6 PA = P;
-  times_A(J, PA);
-  Q.Qxx = PA.transpose();  // = AᵀP, as P is symmetric
-  const Vec6 AtPb = J.B_vx * Q.Qxx.col(kVx) + J.B_vy * Q.Qxx.col(kVy);  // AᵀPβ
-  const Vec6 AtPg = J.B_omega * Q.Qxx.col(kOmega);                      // AᵀPγ
-  Q.Qxu.col(0) = AtPb + AtPg;
-  Q.Qxu.col(1) = AtPb - AtPg;
-  times_A(J, Q.Qxx);  // AᵀPA
-  const double bb = J.B_vx * (J.B_vx * P(kVx, kVx) + 2.0 * J.B_vy * P(kVx, kVy)) + J.B_vy * J.B_vy * P(kVy, kVy);
-  const double bg = J.B_omega * (J.B_vx * P(kVx, kOmega) + J.B_vy * P(kVy, kOmega));
-  const double gg = J.B_omega * J.B_omega * P(kOmega, kOmega);
-  Q.Quu << bb + 2.0 * bg + gg, bb - gg, bb - gg, bb - 2.0 * bg + gg;
-  const Vec6& v = V.Vx;  // Aᵀv: the transpose of times_A, on rows
-  Q.Qx = v;
-  Q.Qx[kOmega] += J.dt * v[kTheta];
-  Q.Qx[kTheta] += J.A_vx_theta * v[kVx] + J.A_vy_theta * v[kVy];
-  Q.Qx[kVy] += J.dt * v[kY];
-  Q.Qx[kVx] += J.dt * v[kX];
-  const double bv = J.B_vx * v[kVx] + J.B_vy * v[kVy], gv = J.B_omega * v[kOmega];
-  Q.Qu << bv + gv, bv - gv;
+// The gain and value update shared by both stage types, from the Q-function with Qxu stored by
+// columns (Qxu.col(i) = Qux.row(i)ᵀ). With S = Quu + μI the gain solves S k = −Qu, S K = −Qux
+// (on the free rows; zero rows where clamped), so Tassa's Qx + KᵀQuu k + KᵀQu + Quxᵀk reduces
+// exactly to Qx + (Qux − μK)ᵀk, and likewise Vxx = Qxx + (Qux − μK)ᵀK: Kᵀ and (Qux − μK)ᵀ are
+// kept as 6×2 so that the update is twelve 6-vector multiply-adds.
+// Qxx and Qx may be V's own members (the update is elementwise).
+[[gnu::always_inline]] inline bool gains_and_value(const Mat6& Qxx, const Mat62& Qxu, const Mat2& Quu, const Vec6& Qx,
+                                                   const Vec2& Qu, double mu, bool boxed, const Vec2& du_min,
+                                                   const Vec2& du_max, Value& V, Mat26& K, Vec2& k,
+                                                   SweepResult& acc) {
+  Mat2 S = Quu;
+  S(0, 0) += mu;
+  S(1, 1) += mu;
+  Mat62 Kt;  // Kᵀ
+  Mat2 S_inv;
+  if (!boxed) {
+    if (!spd_inverse(S, S_inv)) return false;
+    k = -(S_inv * Qu);
+    Kt.col(0) = -(S_inv(0, 0) * Qxu.col(0) + S_inv(0, 1) * Qxu.col(1));
+    Kt.col(1) = -(S_inv(1, 0) * Qxu.col(0) + S_inv(1, 1) * Qxu.col(1));
+  } else {
+    const BoxQpResult qp = box_qp(S, Qu, du_min, du_max, k);
+    if (!qp.ok) return false;
+    k = qp.x;
+    if (qp.free[0] && qp.free[1] && spd_inverse(S, S_inv)) {
+      Kt.col(0) = -(S_inv(0, 0) * Qxu.col(0) + S_inv(0, 1) * Qxu.col(1));
+      Kt.col(1) = -(S_inv(1, 0) * Qxu.col(0) + S_inv(1, 1) * Qxu.col(1));
+    } else {
+      Kt.setZero();  // a clamped control does not respond to δz to first order
+      for (int i = 0; i < 2; ++i)
+        if (qp.free[i]) Kt.col(i) = -Qxu.col(i) / S(i, i);
+    }
+  }
+  K = Kt.transpose();
+  const Mat62 Wt = Qxu - mu * Kt;  // (Qux − μK)ᵀ
+  V.Vx = Qx + Wt.col(0) * k[0] + Wt.col(1) * k[1];
+  for (int j = 0; j < 6; ++j) V.Vxx.col(j) = Qxx.col(j) + Wt.col(0) * Kt(j, 0) + Wt.col(1) * Kt(j, 1);
+  // Keep it symmetric against round-off: mirror the lower triangle (a copy, no arithmetic).
+  for (int j = 1; j < 6; ++j)
+    for (int i = 0; i < j; ++i) V.Vxx(i, j) = V.Vxx(j, i);
+  acc.dV_linear += k.dot(Qu);
+  acc.dV_quadratic += 0.5 * (k[0] * (Quu(0, 0) * k[0] + Quu(0, 1) * k[1]) + k[1] * (Quu(1, 0) * k[0] + Quu(1, 1) * k[1]));
+  return true;
 }
 
 // One step back from V at n+1 to V at n (in place). mu is the Levenberg–Marquardt term added to
 // Quu. With `boxed`, k solves the box QP of Tassa et al. 2014 and K is zero on clamped controls;
-// k's incoming value warm-starts that QP. Stage is LqStage (dense A, B) or EulerLqStage.
-template <class Stage>
-inline bool riccati_step(const Stage& s, Value& V, double mu, bool boxed, Mat26& K, Vec2& k, SweepResult& acc) {
+// k's incoming value warm-starts that QP. This is the dense stage (any A, B).
+inline bool riccati_step(const LqStage& s, Value& V, double mu, bool boxed, Mat26& K, Vec2& k, SweepResult& acc) {
   QExpansion Q;
   expand(s, V, Q);
   Q.Qxx.diagonal() += s.q;
   Q.Quu += s.R;
   Q.Qx += s.lz;
   Q.Qu += s.lu;
-  const Mat26 Qux = Q.Qxu.transpose();
+  return gains_and_value(Q.Qxx, Q.Qxu, Q.Quu, Q.Qx, Q.Qu, mu, boxed, s.du_min, s.du_max, V, K, k, acc);
+}
 
-  Mat2 Quu_reg = Q.Quu;
-  Quu_reg.diagonal().array() += mu;
+// One step back on the Euler quadrotor, all products with A and B in closed form, in place in V.
+// A = I + sparse: dt at (x, vx), (y, vy), (θ, ω) and A_vx_theta, A_vy_theta in column θ; B has
+// the rows vx: (B_vx, B_vx), vy: (B_vy, B_vy), ω: (B_omega, −B_omega) (model.hpp,
+// EulerJacobians). c is the defect, or nullptr for none.
+//
+// Scalar code on purpose: every entry of V is written and read one double at a time. Mixing
+// scalar writes with the 2-wide reads of Eigen's column expressions (the row operations of AᵀM,
+// the mirrored triangle) stalled each stage on failed store-to-load forwarding.
+[[gnu::always_inline]] inline bool euler_riccati_step(const EulerJacobians& J, const Vec6& q, const Vec6& lz,
+                                                      const Mat2& R, const Vec2& lu, const Vec6* c, double mu,
+                                                      bool boxed, const Vec2& du_min, const Vec2& du_max, Value& V,
+                                                      Mat26& K, Vec2& k, SweepResult& acc) {
+  const double h = J.dt, a1 = J.A_vx_theta, a2 = J.A_vy_theta, bx = J.B_vx, by = J.B_vy, bw = J.B_omega;
+  Mat6& P = V.Vxx;
+  // Quu = BᵀP B + R, from the six entries of P that B touches.
+  const double bb = bx * (bx * P(kVx, kVx) + 2.0 * by * P(kVx, kVy)) + by * by * P(kVy, kVy);
+  const double bg = bw * (bx * P(kVx, kOmega) + by * P(kVy, kOmega));
+  const double gg = bw * bw * P(kOmega, kOmega);
+  const double Quu00 = bb + 2.0 * bg + gg + R(0, 0), Quu01 = bb - gg + R(0, 1), Quu10 = bb - gg + R(1, 0),
+               Quu11 = bb - 2.0 * bg + gg + R(1, 1);
+  // v = Vx + P c (the defect, TV-LQR only); Qx = Aᵀv + lz, Qu = Bᵀv + lu.
+  double v[6];
+  for (int i = 0; i < 6; ++i) v[i] = V.Vx[i];
+  if (c)
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) v[i] += P(i, j) * (*c)[j];
+  double Qx[6];
+  for (int i = 0; i < 6; ++i) Qx[i] = v[i] + lz[i];
+  Qx[kOmega] += h * v[kTheta];
+  Qx[kTheta] += a1 * v[kVx] + a2 * v[kVy];
+  Qx[kVy] += h * v[kY];
+  Qx[kVx] += h * v[kX];
+  const double bv = bx * v[kVx] + by * v[kVy], gv = bw * v[kOmega];
+  const double Qu0 = bv + gv + lu[0], Qu1 = bv - gv + lu[1];
+  // M = P A: column j of A is e_j plus its off-diagonal entries.
+  double M[6][6];  // M[j][i] = (PA)(i, j), by columns
+  for (int i = 0; i < 6; ++i) {
+    M[kX][i] = P(i, kX);
+    M[kY][i] = P(i, kY);
+    M[kVx][i] = P(i, kVx) + h * P(i, kX);
+    M[kVy][i] = P(i, kVy) + h * P(i, kY);
+    M[kTheta][i] = P(i, kTheta) + a1 * P(i, kVx) + a2 * P(i, kVy);
+    M[kOmega][i] = P(i, kOmega) + h * P(i, kTheta);
+  }
+  // Qxu = AᵀP B = Mᵀ B: Qxu(j, ·) = β ± γ with β = B_vx M(vx, j) + B_vy M(vy, j), γ = B_omega M(ω, j).
+  double Qxu0[6], Qxu1[6];
+  for (int j = 0; j < 6; ++j) {
+    const double beta = bx * M[j][kVx] + by * M[j][kVy], gamma = bw * M[j][kOmega];
+    Qxu0[j] = beta + gamma;
+    Qxu1[j] = beta - gamma;
+  }
+  // Qxx = AᵀM + diag(q), the upper triangle: (AᵀM)(i, j) = M(i, j) + Σ A(k, i) M(k, j) over k ≠ i.
+  const auto AtM = [&](int i, int j) {
+    const double* m = M[j];
+    switch (i) {
+      case kVx: return m[kVx] + h * m[kX];
+      case kVy: return m[kVy] + h * m[kY];
+      case kTheta: return m[kTheta] + a1 * m[kVx] + a2 * m[kVy];
+      case kOmega: return m[kOmega] + h * m[kTheta];
+      default: return m[i];
+    }
+  };
+  // Gains. With S = Quu + μI the gain solves S k = −Qu, S K = −Qux (on the free rows; zero rows
+  // where clamped).
+  Mat2 S;
+  S << Quu00 + mu, Quu01, Quu10, Quu11 + mu;
+  const Vec2 Qu(Qu0, Qu1);
+  double K0[6], K1[6];
+  Mat2 S_inv;
+  bool full = true;
   if (!boxed) {
-    Mat2 S_inv;
-    if (!spd_inverse(Quu_reg, S_inv)) return false;
-    k.noalias() = -S_inv * Q.Qu;
-    K.noalias() = -S_inv * Qux;
+    if (!spd_inverse(S, S_inv)) return false;
+    k[0] = -(S_inv(0, 0) * Qu0 + S_inv(0, 1) * Qu1);
+    k[1] = -(S_inv(1, 0) * Qu0 + S_inv(1, 1) * Qu1);
   } else {
-    const BoxQpResult qp = box_qp(Quu_reg, Q.Qu, s.du_min, s.du_max, k);
+    const BoxQpResult qp = box_qp(S, Qu, du_min, du_max, k);
     if (!qp.ok) return false;
     k = qp.x;
-    Mat2 S_inv;
-    if (qp.free[0] && qp.free[1] && spd_inverse(Quu_reg, S_inv)) {
-      K.noalias() = -S_inv * Qux;
-    } else {
-      K.setZero();  // a clamped control does not respond to δz to first order
-      for (int i = 0; i < 2; ++i)
-        if (qp.free[i]) K.row(i) = -Qux.row(i) / Quu_reg(i, i);
+    full = qp.free[0] && qp.free[1] && spd_inverse(S, S_inv);
+    if (!full) {  // a clamped control does not respond to δz to first order
+      const double f0 = qp.free[0] ? -1.0 / S(0, 0) : 0.0, f1 = qp.free[1] ? -1.0 / S(1, 1) : 0.0;
+      for (int j = 0; j < 6; ++j) {
+        K0[j] = f0 * Qxu0[j];
+        K1[j] = f1 * Qxu1[j];
+      }
     }
   }
-
-  // Value update. With S = Quu + μI the gain solves S k = −Qu, S K = −Qux (on the free rows;
-  // zero rows where clamped), so Tassa's Qx + KᵀQuu k + KᵀQu + Quxᵀk reduces exactly to
-  // Qx + (Qux − μK)ᵀk, and likewise Vxx = Qxx + (Qux − μK)ᵀK: one 6×2·2×6 product per stage.
-  const Mat26 W = Qux - mu * K;
-  V.Vx = Q.Qx;
-  V.Vx.noalias() += W.transpose() * k;
-  V.Vxx = Q.Qxx;
-  V.Vxx.noalias() += W.transpose() * K;
-  // Keep it symmetric against round-off: mirror the lower triangle (a copy, no arithmetic).
-  V.Vxx.template triangularView<Eigen::StrictlyUpper>() = V.Vxx.transpose();
-  acc.dV_linear += k.dot(Q.Qu);
-  acc.dV_quadratic += 0.5 * k.dot(Q.Quu * k);
+  if (full) {
+    for (int j = 0; j < 6; ++j) {
+      K0[j] = -(S_inv(0, 0) * Qxu0[j] + S_inv(0, 1) * Qxu1[j]);
+      K1[j] = -(S_inv(1, 0) * Qxu0[j] + S_inv(1, 1) * Qxu1[j]);
+    }
+  }
+  // Value update: Tassa's Qx + KᵀQuu k + KᵀQu + Quxᵀk reduces exactly to Qx + (Qux − μK)ᵀk, and
+  // likewise Vxx = Qxx + (Qux − μK)ᵀK, computed on the upper triangle and mirrored.
+  double W0[6], W1[6];
+  for (int j = 0; j < 6; ++j) {
+    W0[j] = Qxu0[j] - mu * K0[j];
+    W1[j] = Qxu1[j] - mu * K1[j];
+  }
+  for (int i = 0; i < 6; ++i) V.Vx[i] = Qx[i] + W0[i] * k[0] + W1[i] * k[1];
+  for (int j = 0; j < 6; ++j) {
+    for (int i = 0; i <= j; ++i) {
+      const double x = AtM(i, j) + (i == j ? q[i] : 0.0) + W0[i] * K0[j] + W1[i] * K1[j];
+      P(i, j) = x;
+      P(j, i) = x;
+    }
+  }
+  for (int j = 0; j < 6; ++j) {
+    K(0, j) = K0[j];
+    K(1, j) = K1[j];
+  }
+  acc.dV_linear += k[0] * Qu0 + k[1] * Qu1;
+  acc.dV_quadratic += 0.5 * (k[0] * (Quu00 * k[0] + Quu01 * k[1]) + k[1] * (Quu10 * k[0] + Quu11 * k[1]));
   return true;
+}
+
+inline bool riccati_step(const EulerLqStage& s, Value& V, double mu, bool boxed, Mat26& K, Vec2& k, SweepResult& acc) {
+  return euler_riccati_step(s.AB, s.q, s.lz, s.R, s.lu, s.affine ? &s.c : nullptr, mu, boxed, s.du_min, s.du_max, V,
+                            K, k, acc);
 }
 
 // The full sweep from the terminal value V_N back to stage 0, filling K[n], k[n] for n < N.
