@@ -92,4 +92,32 @@ TEST(Tvlqr, WithoutTheAffineTermTheCircleIsTrackedWorse) {
   EXPECT_GT(evaluate(tr, r.plan.problem).rms_position_error, 2 * r.metrics.rms_position_error);
 }
 
+// The closed-form Euler sweep (A, B and the defect formed inside the sweep) against the dense
+// LqStage sweep on the same circle: a wrapper that hides euler_step/euler_jacobians takes the
+// dense path.
+struct DenseOnly {
+  PlanarQuadrotor m;
+  Vec6 step(const Vec6& z, const Vec2& u) const { return m.step(z, u); }
+  Jacobians linearize(const Vec6& z, const Vec2& u) const { return m.linearize(z, u); }
+};
+
+TEST(Tvlqr, ClosedFormEulerSweepEqualsTheDenseSweep) {
+  const Spec spec = *scenario_spec("circle");
+  const Problem p = make_problem(spec, spec.initial_state);
+  const TvlqrSolution fast = tvlqr(PlanarQuadrotor(spec.model), p);
+  const TvlqrSolution dense = tvlqr(DenseOnly{PlanarQuadrotor(spec.model)}, p);
+  ASSERT_TRUE(fast.ok);
+  ASSERT_TRUE(dense.ok);
+  double dK = 0.0, dk = 0.0, K_max = 0.0, k_max = 0.0;
+  for (int n = 0; n < p.horizon(); ++n) {
+    dK = std::max(dK, (fast.K[n] - dense.K[n]).cwiseAbs().maxCoeff());
+    dk = std::max(dk, (fast.k[n] - dense.k[n]).cwiseAbs().maxCoeff());
+    K_max = std::max(K_max, dense.K[n].cwiseAbs().maxCoeff());
+    k_max = std::max(k_max, dense.k[n].cwiseAbs().maxCoeff());
+  }
+  ASSERT_GT(k_max, 1e-3);
+  EXPECT_LT(dK, 1e-9 * K_max);
+  EXPECT_LT(dk, 1e-9 * k_max);
+}
+
 }  // namespace
