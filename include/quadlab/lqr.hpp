@@ -41,6 +41,41 @@ inline Mat26 lqr_gain(const Mat6& A, const Mat62& B, const Mat2& R, const Mat6& 
   return -S.llt().solve(B.transpose() * P * A);
 }
 
+// Solves W X = [R1 R2] for two 6×6 right-hand sides by Gaussian elimination with partial pivoting,
+// in fixed-size loops. Eigen's PartialPivLU::solve sends a 6×6 right-hand side through its general
+// blocked triangular solver and packing kernels, which took most of the DARE's time.
+inline bool solve6_two(Mat6 W, Mat6& R1, Mat6& R2) {
+  for (int c = 0; c < 6; ++c) {
+    int piv = c;
+    for (int r = c + 1; r < 6; ++r)
+      if (std::abs(W(r, c)) > std::abs(W(piv, c))) piv = r;
+    if (!(W(piv, c) != 0.0)) return false;
+    if (piv != c) {
+      W.row(c).swap(W.row(piv));
+      R1.row(c).swap(R1.row(piv));
+      R2.row(c).swap(R2.row(piv));
+    }
+    const double inv = 1.0 / W(c, c);
+    for (int r = c + 1; r < 6; ++r) {
+      const double f = W(r, c) * inv;
+      if (f == 0.0) continue;
+      for (int j = c + 1; j < 6; ++j) W(r, j) -= f * W(c, j);
+      R1.row(r) -= f * R1.row(c);
+      R2.row(r) -= f * R2.row(c);
+    }
+  }
+  for (int c = 5; c >= 0; --c) {
+    const double inv = 1.0 / W(c, c);
+    R1.row(c) *= inv;
+    R2.row(c) *= inv;
+    for (int r = 0; r < c; ++r) {
+      R1.row(r) -= W(r, c) * R1.row(c);
+      R2.row(r) -= W(r, c) * R2.row(c);
+    }
+  }
+  return true;
+}
+
 // Structure-preserving doubling (Chu, Fan, Lin 2005): iterates A_k, G_k, H_k with H_k → P,
 // squaring the closed-loop contraction each step. The plain Riccati recursion needs thousands of
 // steps at dt = 0.01, where the closed-loop poles sit near 1.
@@ -52,9 +87,12 @@ inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, cons
   Mat6 H = Q;
   const Mat6 I = Mat6::Identity();
   for (s.iterations = 1; s.iterations <= settings.max_iterations; ++s.iterations) {
-    const Eigen::PartialPivLU<Mat6> W(I + G * H);
-    const Mat6 WA = W.solve(Ak);        // (I + G H)⁻¹ A_k
-    const Mat6 WG = W.solve(G);         // (I + G H)⁻¹ G_k
+    Mat6 WA = Ak;  // becomes (I + G H)⁻¹ A_k
+    Mat6 WG = G;   // becomes (I + G H)⁻¹ G_k
+    if (!solve6_two((I + G * H).eval(), WA, WG)) {
+      H.setConstant(NAN);  // singular: reported below as not converged
+      break;
+    }
     const Mat6 H_next = H + Ak.transpose() * H * WA;
     G = G + Ak * WG * Ak.transpose();
     G = 0.5 * (G + G.transpose()).eval();
