@@ -6,7 +6,9 @@ cd "$(dirname "$0")/.."
 
 packages=(build-essential cmake pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev
           libcpp-httplib-dev libssl-dev zlib1g-dev libbrotli-dev libgtest-dev libgmock-dev
-          libbenchmark-dev chromium)
+          libbenchmark-dev chromium
+          clang-14 libclang-rt-14-dev  # the ASan/UBSan build and the libFuzzer targets (scripts/fuzz.sh)
+          nginx python3)               # the reverse-proxy test (tests/proxy; its service is not used), the soak
 command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
 
 missing=()

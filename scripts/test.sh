@@ -9,12 +9,23 @@ cd "$(dirname "$0")/.."
 
 if [ "${1:-}" = "--sanitize" ]; then
   sanitizers="${2:?--sanitize needs address,undefined or thread}"
-  # TSan: the suites with threads (sessions and the HTTP layer are all in the API suite).
-  case "$sanitizers" in thread) dir=build-tsan; targets=(--target quadlab_api_tests);;
-                        *) dir=build-asan; targets=();; esac
   scripts/setup.sh --no-web
-  # Debug-level optimisation keeps the instrumented builds quick to compile on 2 cores.
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g" \
+  # Debug-level optimisation and line tables only keep the instrumented builds quick to compile on
+  # 2 cores; the reports still name file and line.
+  case "$sanitizers" in
+    thread)  # TSan (gcc): the suites with threads (sessions and the HTTP layer are all in the API suite).
+      dir=build-tsan; targets=(--target quadlab_api_tests)
+      config=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1");;
+    *)  # ASan + UBSan (clang): every C++ suite, and the libFuzzer targets in the same build (scripts/fuzz.sh).
+      dir=build-asan; targets=()
+      config=(-DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DQUADLAB_FUZZ=ON);;
+  esac
+  # A build directory configured with another compiler starts over.
+  if [ -f "$dir/CMakeCache.txt" ]; then
+    is_clang=$(grep -c '^CMAKE_CXX_COMPILER:.*clang' "$dir/CMakeCache.txt" || true)
+    if [ "$is_clang" != "$([ "$dir" = build-asan ] && echo 1 || echo 0)" ]; then rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"; fi
+  fi
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${config[@]}" \
         -DQUADLAB_SANITIZE="$sanitizers" -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF >/dev/null
   cmake --build "$dir" -j"$(nproc)" "${targets[@]}"
   # halt_on_error: a report fails the test that caused it.
@@ -31,4 +42,5 @@ fi
 scripts/setup.sh
 scripts/build.sh -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF
 (cd build && ctest --output-on-failure -j2)
+python3 tests/proxy/test_nginx.py build/server/quadlab
 (cd web && QUADLAB_BIN="$PWD/../build/server/quadlab" npm run test:e2e --silent)
