@@ -25,3 +25,6 @@ if(QUADLAB_BUILD_SERVER)
   add_test(NAME server_layers COMMAND ${CMAKE_COMMAND} -DSERVER=${PROJECT_SOURCE_DIR}/server
            -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
 endif()
+if(QUADLAB_FUZZ AND QUADLAB_BUILD_SERVER)  # -DQUADLAB_FUZZ=ON: libFuzzer targets (clang, scripts/fuzz.sh)
+  add_subdirectory(fuzz)
+endif()
