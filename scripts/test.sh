@@ -34,10 +34,7 @@ if [ "${1:-}" = "--sanitize" ]; then
   if [ "$sanitizers" = thread ]; then
     "$dir"/tests/api/quadlab_api_tests --gtest_brief=1
   else
-    # TheCounterSeesPlainAndAlignedNew counts `delete new Mat6;`, which clang may elide at -O1 (a
-    # new/delete pair is allowed to go, [expr.new]); it counts 2 of 3 here. Skipped in this build
-    # until the test keeps its pointer alive; gcc's Release build still runs it.
-    (cd "$dir" && ctest --output-on-failure -j2 -E '^IlqrAllocation\.TheCounterSeesPlainAndAlignedNew$')
+    (cd "$dir" && ctest --output-on-failure -j2)
   fi
   exit 0
 fi
@@ -46,4 +43,5 @@ scripts/setup.sh
 scripts/build.sh -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF
 (cd build && ctest --output-on-failure -j2)
 python3 tests/proxy/test_nginx.py build/server/quadlab
+(cd web && npm run test:unit --silent)
 (cd web && QUADLAB_BIN="$PWD/../build/server/quadlab" npm run test:e2e --silent)

@@ -67,8 +67,12 @@ TEST(IlqrAllocation, TheCounterSeesPlainAndAlignedNew) {
     double d[8];
   };
   const long before = g_allocations.load();
-  delete new Mat6;
-  delete new Wide;  // over-aligned: operator new(std::size_t, std::align_val_t)
+  // Through volatile pointers: a bare `delete new T` pair may be elided ([expr.new]), as clang
+  // does at -O1.
+  Mat6* volatile plain = new Mat6;
+  delete plain;
+  Wide* volatile wide = new Wide;  // over-aligned: operator new(std::size_t, std::align_val_t)
+  delete wide;
   const std::vector<int> v(3);
   EXPECT_EQ(g_allocations.load() - before, 3);
 }
