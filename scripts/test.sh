@@ -4,6 +4,7 @@
 #   scripts/test.sh                              everything (what CI runs)
 #   scripts/test.sh --sanitize address,undefined  the C++ suites under ASan + UBSan (build-asan/)
 #   scripts/test.sh --sanitize thread             the session and API suites under TSan (build-tsan/)
+#   scripts/test.sh --sanitize thread session     the session suite alone under TSan (what CI runs)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,8 +14,9 @@ if [ "${1:-}" = "--sanitize" ]; then
   # Debug-level optimisation and line tables only keep the instrumented builds quick to compile on
   # 2 cores; the reports still name file and line.
   case "$sanitizers" in
-    thread)  # TSan (gcc): the suites with threads (sessions and the HTTP layer are all in the API suite).
-      dir=build-tsan; targets=(--target quadlab_api_tests)
+    thread)  # TSan (gcc): the suites with threads (the session layer; sessions and the HTTP layer in the API suite).
+      dir=build-tsan; targets=(--target quadlab_session_tests)
+      [ "${3:-}" = session ] || targets+=(quadlab_api_tests)
       config=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1");;
     *)  # ASan + UBSan (clang): every C++ suite, and the libFuzzer targets in the same build (scripts/fuzz.sh).
       dir=build-asan; targets=()
@@ -32,7 +34,8 @@ if [ "${1:-}" = "--sanitize" ]; then
   export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
   if [ "$sanitizers" = thread ]; then
-    "$dir"/tests/api/quadlab_api_tests --gtest_brief=1
+    "$dir"/tests/session/quadlab_session_tests --gtest_brief=1 --gtest_repeat=20
+    [ "${3:-}" = session ] || "$dir"/tests/api/quadlab_api_tests --gtest_brief=1
   else
     (cd "$dir" && ctest --output-on-failure -j2)
   fi
