@@ -84,7 +84,7 @@ TEST(ParseJson, OverflowIsTheFieldsFaultOnlyInOtherwiseValidJson) {
       server::parse_json(text);
       return std::string("ok");
     } catch (const server::ApiError& e) {
-      return std::to_string(e.status) + " " + e.code + " " + e.field;
+      return std::to_string(e.status) + " " + std::string(name_of(e.code)) + " " + e.field;
     }
   };
   EXPECT_EQ(status_of("[1e999 x"), "400 bad_json ");
