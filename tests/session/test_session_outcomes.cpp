@@ -80,7 +80,7 @@ TEST(SessionOutcomes, AStreamOpenedAfterTheVehicleLeftTheSaneRangeStillLearnsWhy
 // Two clients editing at once each get the revision their own edit made: 1..2K, none twice.
 TEST(SessionOutcomes, EachEditReportsItsOwnRevisionUnderConcurrentEdits) {
   auto session = start_session(*scenario_spec("hover"));
-  constexpr int kEdits = 200;
+  constexpr int kEdits = 2000;
   std::vector<std::uint64_t> seen[2];
   const auto client = [&](int c) {
     for (int i = 0; i < kEdits; ++i) {
