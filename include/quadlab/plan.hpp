@@ -100,6 +100,23 @@ inline std::vector<Vec2> initial_controls(const Spec& spec, const Problem& p, st
   return std::vector<Vec2>(N, u0);
 }
 
+// iLQR from warm_u when given, else from the spec's initial controls. A warm start from another
+// plan (a live re-solve) can lead into a poor local minimum: controls of an unlimited plan clamped
+// to newly added thrust limits gave the flip "converged" plans 40× the optimal cost that end
+// metres off. So a warm solve is also run from the initial controls, and the cheaper one is kept.
+inline Solution solve_ilqr(const PlanarQuadrotor& model, const Spec& spec, const Problem& p,
+                           const IterationCallback& callback, std::span<const Vec2> warm_u) {
+  IlqrSettings settings;
+  settings.max_iterations = spec.controller.max_iterations;
+  settings.tolerance = spec.controller.tolerance;
+  IlqrSolver solver(model, settings);
+  Solution best = solver.solve(p, initial_controls(spec, p, warm_u), callback);
+  if (warm_u.empty() || best.status == SolveStatus::cancelled) return best;
+  const Solution& cold = solver.solve(p, initial_controls(spec, p, {}), callback);
+  if (cold.status == SolveStatus::cancelled || !(cold.cost < best.cost)) return best;
+  return cold;
+}
+
 }  // namespace detail
 
 // warm_u (size N − start) warm-starts iLQR; otherwise the spec's initial_controls are used.
@@ -131,12 +148,7 @@ inline Plan make_plan(const Spec& spec, const Vec6& z_start, int start = 0, cons
       break;
     }
     case ControllerType::ilqr: {
-      IlqrSettings settings;
-      settings.max_iterations = spec.controller.max_iterations;
-      settings.tolerance = spec.controller.tolerance;
-      IlqrSolver solver(model, settings);
-      const std::vector<Vec2> u0 = detail::initial_controls(spec, p, warm_u);
-      const Solution& sol = solver.solve(p, u0, callback);
+      const Solution sol = detail::solve_ilqr(model, spec, p, callback, warm_u);
       plan.policy.z_ref.assign(sol.z.begin(), sol.z.begin() + N);
       plan.policy.u_ref = sol.u;
       plan.policy.K = sol.K;

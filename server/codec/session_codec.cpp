@@ -25,6 +25,8 @@ json view_to_json(const SessionView& v) {
       {"revision", v.status.revision},
       {"plan_revision", v.plan_revision},
       {"realtime_factor", v.status.realtime_factor},
+      {"tracking", name_of(v.status.tracking)},
+      {"tracking_error", v.status.tracking_error},
       {"streams", v.streams},
       {"solves", {{"started", s.started}, {"completed", s.completed}, {"superseded", s.superseded}, {"failed", s.failed}}},
       {"last_solve", nullptr},
@@ -88,7 +90,8 @@ std::string frame_event_data(const std::vector<StepRecord>& steps, std::uint64_t
 
 json status_to_json(const StatusSnapshot& s) {
   return {{"status", name_of(s.state)}, {"t", s.t}, {"step", s.step}, {"speed", s.speed},
-          {"realtime_factor", s.realtime_factor}, {"revision", s.revision}};
+          {"realtime_factor", s.realtime_factor}, {"revision", s.revision}, {"tracking", name_of(s.tracking)},
+          {"tracking_error", s.tracking_error}};
 }
 
 const char* note_event_name(const Note& n) { return n.kind == NoteKind::solver ? "solver" : "error"; }

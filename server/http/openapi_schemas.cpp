@@ -121,6 +121,8 @@ constexpr const char* kSchemas = R"json({
     "t": {"type": "number"}, "step": {"type": "integer"}, "revision": {"type": "integer"},
     "plan_revision": {"type": "integer", "description": "the revision the flying plan answers"},
     "realtime_factor": {"type": "number", "description": "simulated over wall time in the last ~1 s window; 0 while paused"},
+    "tracking": {"type": "string", "description": "on_plan, off_plan (more than 0.5 m from the flying plan) or lost (more than 6 m from the plan or the reference, a full turn from the reference attitude, or out of the state range)"},
+    "tracking_error": {"type": "number", "nullable": true, "description": "m, position error from the flying plan at the last step"},
     "streams": {"type": "integer", "description": "open event streams"},
     "solves": {"type": "object", "description": "re-solves since the session started",
       "properties": {"started": {"type": "integer"}, "completed": {"type": "integer"},
@@ -156,6 +158,7 @@ void fill_from_code(nlohmann::json& s) {
   prop("LqrSolution", "status")["enum"] = names<SolveStatus>();
   prop("SessionCommand", "action")["enum"] = names<SessionAction>();
   prop("SessionView", "status")["enum"] = names<SessionState>();
+  prop("SessionView", "tracking")["enum"] = names<Tracking>();
   s["SessionView"]["properties"]["last_solve"]["properties"]["status"]["enum"] = names<SolveStatus>();
   s["Speed"]["minimum"] = kMinSpeed;
   s["Speed"]["maximum"] = kMaxSpeed;

@@ -8,6 +8,7 @@
 
 #include "quadlab/model.hpp"
 #include "quadlab/problem.hpp"
+#include "tracking.hpp"
 
 namespace quadlab::server {
 
@@ -42,6 +43,7 @@ Session::Session(std::string id, Spec spec, double speed, std::shared_ptr<const 
       last_activity_(SessionClock::now().time_since_epoch().count()) {
   const SolverReport& first = initial->plan.solver;
   last_solve_ = SolveSummary{first.status, first.iterations, first.solve_ms, first.cost};
+  latency_s_ = first.solve_ms / 1000.0;  // the first re-solve's lead; each solve measures its own
   const auto now = SessionClock::now();
   anchor_clock(now);
   window_start_ = now;
@@ -160,20 +162,21 @@ SessionClock::time_point Session::next_wake(SessionClock::time_point now) const 
 }
 
 // One step of the closed loop (closed_loop_step): the plan's policy up to its horizon, the hold
-// law after it; then any commanded impulse.
+// law after it (law_at); then any commanded impulse.
 void Session::step_once() {
+  take_due_plan();
   const FlightPlan& fp = *plan_;
   const Spec& spec = *fp.spec;
-  const bool planned = n_ < spec.horizon;
 
   StepRecord r;
   r.n = n_;
   r.t = n_ * spec.model.dt;
   r.z = z_;
-  r.z_des = planned ? reference_at(spec, n_) : fp.hold.target;
-  // A plan solved for step s while the sim moved on is entered at its offset n − s.
-  const Policy& law = planned ? fp.plan.policy : fp.hold.policy;
-  r.u = closed_loop_step(PlanarQuadrotor(spec.model), law, planned ? n_ - fp.plan.start_step : 0, n_, z_, pushes_);
+  r.z_des = n_ < spec.horizon ? reference_at(spec, n_) : fp.hold.target;
+  Policy scratch;
+  int stage = 0;
+  const Policy& law = law_at(fp, n_, stage, scratch);
+  r.u = closed_loop_step(PlanarQuadrotor(spec.model), law, stage, n_, z_, pushes_);
   if (!impulse_.isZero()) {
     z_[kVx] += impulse_[0];
     z_[kVy] += impulse_[1];
@@ -181,6 +184,7 @@ void Session::step_once() {
     impulse_.setZero();
   }
   frames_.push(r);
+  update_tracking(r, fp);
   ++n_;
   ++window_steps_;
 
@@ -188,14 +192,24 @@ void Session::step_once() {
     // Keep the last sane frame on screen and say why the vehicle stopped.
     paused_ = true;
     diverged_ = true;
+    tracking_ = Tracking::lost;
     ++status_version_;
     divergence_note_ = notes_.next_seq();
     note_error(revision_, "the vehicle left the sane state range at step " + std::to_string(n_) +
                               "; reset the session to fly again");
     return;
   }
-  if (n_ == spec.horizon) ++status_version_;  // running → finished (hold), or the loop below
+  if (n_ == spec.horizon) ++status_version_;  // running → holding, or the loop below
   if (n_ >= spec.horizon && spec.on_end == OnEnd::loop) restart();
+}
+
+void Session::update_tracking(const StepRecord& r, const FlightPlan& fp) {
+  tracking_error_ = position_error(r.z, planned_state(fp, r.n));
+  const Tracking now = classify_tracking(tracking_, r.z, planned_state(fp, r.n), r.z_des);
+  if (now != tracking_) {
+    tracking_ = now;
+    ++status_version_;
+  }
 }
 
 // Back to the initial state at step 0 in a new epoch, flying the initial plan; if the spec has
@@ -207,6 +221,9 @@ void Session::restart() {
   impulse_.setZero();
   pushes_ = Pushes(initial_plan_->spec->disturbance);
   pushes_spec_ = initial_plan_->spec->disturbance;
+  pending_.reset();
+  tracking_ = Tracking::on_plan;
+  tracking_error_ = 0.0;
   install(initial_plan_);
   if (initial_plan_->spec_revision != spec_revision_) request_solve(true);
   ++status_version_;

@@ -5,9 +5,12 @@
 // Two threads per session:
 //   sim thread      advances the clock by dt per step (scaled by speed), applies commands, and
 //                   logs every step into a bounded ring that the streams read;
-//   re-planner      solves make_plan from the current state and step whenever the spec changes.
+//   re-planner      solves make_plan whenever the spec changes. The old plan flies meanwhile, so
+//                   a solve starts from the state predicted at the step where it will take effect
+//                   (now plus the measured solve latency); a plan that arrives early waits for
+//                   that step, one that arrives late is re-aligned to the vehicle (realign).
 //                   Only the newest request matters: a newer one cancels the solve in progress
-//                   (its iteration callback returns false), and the old plan flies meanwhile.
+//                   (its iteration callback returns false).
 // HTTP handlers never step physics: they validate, enqueue a command or publish a spec, and read
 // snapshots. Streams only ever copy out of the rings under the lock and send without it.
 #include <atomic>
@@ -108,6 +111,11 @@ class Session {
   void step_once();
   void restart();
   void install(std::shared_ptr<const FlightPlan> plan);
+  void hand_over(std::shared_ptr<const FlightPlan> plan);
+  void take_due_plan();
+  int lead_steps() const;
+  void predict_start(int lead, Vec6& z, int& n) const;
+  void update_tracking(const StepRecord& r, const FlightPlan& fp);
   void request_solve(bool from_start);
   void note_error(std::uint64_t revision, std::string message);
   void note_solver(std::uint64_t revision, const IterationInfo& info);
@@ -136,6 +144,7 @@ class Session {
   // Flight.
   std::shared_ptr<const FlightPlan> plan_;          // flying now; valid for steps ≥ its start
   std::shared_ptr<const FlightPlan> initial_plan_;  // from step 0, reused by loop and reset
+  std::shared_ptr<const FlightPlan> pending_;       // solved for a step still ahead; flies from it
   Vec6 z_ = Vec6::Zero();
   int n_ = 0;
   std::uint64_t epoch_ = 0;  // bumps on reset and loop: plans from an older epoch's step n are void
@@ -145,6 +154,8 @@ class Session {
   Vec3 impulse_ = Vec3::Zero();  // commanded pushes waiting for the next step
   bool diverged_ = false;
   std::uint64_t divergence_note_ = 0;  // seq of the `error` saying why; a late stream starts there
+  Tracking tracking_ = Tracking::on_plan;
+  double tracking_error_ = 0.0;  // m, from the flying plan
 
   // Clock: steps are due at anchor + k·dt/speed.
   SessionClock::time_point anchor_time_;
@@ -165,6 +176,8 @@ class Session {
   std::atomic<std::uint64_t> request_id_{0};
   std::atomic<bool> stop_requested_{false};
   std::optional<SolveSummary> last_solve_;
+  double latency_s_ = 0.0;      // wall seconds a re-solve takes, decaying maximum of the measured
+  bool caught_up_ = true;       // false after a late plan: one catch-up re-solve is asked for
   SolveCounters solves_;
 
   // Events.

@@ -36,12 +36,14 @@ std::uint64_t Session::announced_revision() const {
 
 StatusSnapshot Session::status_locked() const {
   StatusSnapshot s;
-  s.state = paused_ ? SessionState::paused : (n_ >= plan_->spec->horizon ? SessionState::finished : SessionState::running);
+  s.state = paused_ ? SessionState::paused : (n_ >= plan_->spec->horizon ? SessionState::holding : SessionState::running);
   s.t = n_ * plan_->spec->model.dt;
   s.step = n_;
   s.speed = speed_;
   s.realtime_factor = paused_ ? 0.0 : realtime_factor_;
   s.revision = revision_;
+  s.tracking = tracking_;
+  s.tracking_error = tracking_error_;
   return s;
 }
 

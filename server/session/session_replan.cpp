@@ -2,6 +2,9 @@
 // re-planner solves from the state and step the vehicle is at, warm-started from the remaining
 // controls of the plan flying there, and hands the result to the sim thread. The newest request
 // wins: an older solve notices at its next iteration and stops.
+#include <algorithm>
+#include <cmath>
+
 #include "live_limits.hpp"
 #include "session.hpp"
 
@@ -46,6 +49,30 @@ void Session::request_solve(bool from_start) {
   solve_cv_.notify_one();
 }
 
+// Steps between asking for a solve and flying its plan: the measured latency with a margin, in
+// steps at the current speed, and one more for the step in progress.
+int Session::lead_steps() const {
+  constexpr double kMargin = 1.25;
+  const double steps = latency_s_ * kMargin * speed_ / spec_->model.dt;
+  return 1 + static_cast<int>(std::ceil(std::min(steps, 1e6)));
+}
+
+// Where the vehicle will be `lead` steps from now: the flying plan, then the pending one from its
+// start, flown push-free.
+void Session::predict_start(int lead, Vec6& z, int& n) const {
+  z = z_;
+  n = n_;
+  if (pending_) {
+    const int before = std::clamp(pending_->plan.start_step - n, 0, lead);
+    z = predict_state(*plan_, z, n, before);
+    n += before;
+    lead -= before;
+  }
+  const FlightPlan& flying = pending_ && n >= pending_->plan.start_step ? *pending_ : *plan_;
+  z = predict_state(flying, z, n, lead);
+  n += lead;
+}
+
 void Session::replan_loop() {
   std::unique_lock lock(mutex_);
   while (true) {
@@ -58,16 +85,19 @@ void Session::replan_loop() {
     const std::uint64_t revision = revision_;
     const std::uint64_t spec_revision = spec_revision_;
     const std::uint64_t epoch = epoch_;
-    const Vec6 z = from_start ? spec->initial_state : z_;
-    const int n = from_start ? 0 : n_;
-    // Warm start: what the flying plan would still do from step n on.
-    const Plan& source = (from_start ? initial_plan_ : plan_)->plan;
+    Vec6 z = spec->initial_state;
+    int n = 0;
+    if (!from_start) predict_start(lead_steps(), z, n);
+    // Warm start: what the plan flying at step n would still do from there on.
+    const FlightPlan& source_fp = from_start ? *initial_plan_ : (pending_ && n >= pending_->plan.start_step ? *pending_ : *plan_);
+    const Plan& source = source_fp.plan;
     const int offset = n - source.start_step;
     std::vector<Vec2> warm;
     if (offset >= 0 && offset < static_cast<int>(source.u.size()) &&
         static_cast<int>(source.u.size()) - offset == spec->horizon - n)
       warm.assign(source.u.begin() + offset, source.u.end());
     ++solves_.started;
+    const auto asked = SessionClock::now();
     lock.unlock();
 
     const IterationCallback callback = [this, request, revision](const IterationInfo& info) {
@@ -90,6 +120,8 @@ void Session::replan_loop() {
       ++solves_.superseded;  // a newer request is pending, or a reset made the start state void
       continue;
     }
+    const double took = std::chrono::duration<double>(SessionClock::now() - asked).count();
+    latency_s_ = std::max(took, 0.8 * latency_s_);
     if (!result) {
       ++solves_.failed;
       note_error(revision, "re-solve failed: " + failure + "; the previous plan keeps flying");
@@ -105,8 +137,36 @@ void Session::replan_loop() {
       continue;
     }
     if (from_start) initial_plan_ = result;
-    install(std::move(result));
+    hand_over(std::move(result));
   }
+}
+
+// A plan for a step still ahead waits for it; one for now or the past flies at once, re-aligned
+// to the vehicle if it is late. A late trajectory plan asks for one catch-up re-solve from the
+// re-aligned one, with the latency now measured.
+void Session::hand_over(std::shared_ptr<const FlightPlan> plan) {
+  const int start = plan->plan.start_step;
+  if (start > n_) {
+    pending_ = std::move(plan);
+    return;
+  }
+  pending_.reset();
+  if (start == n_) {
+    caught_up_ = true;
+    install(std::move(plan));
+    return;
+  }
+  const ControllerType type = plan->spec->controller.type;
+  const bool replan = caught_up_ && type != ControllerType::lqr && type != ControllerType::tvlqr &&
+                      n_ < plan->spec->horizon && plan->spec_revision == spec_revision_;
+  install(realign(*plan, z_, n_));
+  caught_up_ = !replan;
+  if (replan) request_solve(false);
+}
+
+// Called by the sim thread before each step: the pending plan takes over at its start step.
+void Session::take_due_plan() {
+  if (pending_ && n_ >= pending_->plan.start_step) hand_over(std::move(pending_));
 }
 
 }  // namespace quadlab::server

@@ -26,7 +26,15 @@ struct SessionCommand {
 enum class CommandStatus { applied, closed, queue_full };
 enum class EditStatus { applied, closed, too_fast };  // too_fast: speed / dt over kMaxLiveStepsPerSecond
 
-enum class SessionState { running, paused, finished };
+// holding: past the horizon (on_end = hold), the hold law flies.
+enum class SessionState { running, paused, holding };
+
+// How the vehicle follows what it is meant to fly (see Session::update_tracking):
+//   on_plan   within kOffPlanDistance of the flying plan,
+//   off_plan  further than that (a push, a plan that cannot be flown from here),
+//   lost      further than kLostDistance from the plan or the reference, a full turn away from the
+//             reference attitude, or out of the state range.
+enum class Tracking { on_plan, off_plan, lost };
 
 struct SessionSettings {
   std::size_t frame_capacity = 1024;  // steps a stream may lag before it drops (10 s at speed 1)
@@ -49,6 +57,8 @@ struct StatusSnapshot {
   double speed = 1.0;
   double realtime_factor = 0.0;
   std::uint64_t revision = 0;
+  Tracking tracking = Tracking::on_plan;
+  double tracking_error = 0.0;  // m, position error from the flying plan
 };
 
 struct SolveSummary {
@@ -79,7 +89,11 @@ struct EnumNames<server::SessionAction> {
 };
 template <>
 struct EnumNames<server::SessionState> {
-  static constexpr std::array<std::string_view, 3> names{"running", "paused", "finished"};
+  static constexpr std::array<std::string_view, 3> names{"running", "paused", "holding"};
+};
+template <>
+struct EnumNames<server::Tracking> {
+  static constexpr std::array<std::string_view, 3> names{"on_plan", "off_plan", "lost"};
 };
 
 }  // namespace quadlab

@@ -113,17 +113,17 @@ TEST_F(SessionsTest, PauseStepResumeReset) {
   EXPECT_TRUE(eventually([&] { return get_view(cli_, id)["step"].get<int>() > 5; }));
 }
 
-TEST_F(SessionsTest, HoldFinishesAndLoopRestarts) {
+TEST_F(SessionsTest, HoldHoldsAndLoopRestarts) {
   // 20 steps at 10×: the horizon ends within 0.1 s.
   json view = create_session(cli_, {{"horizon", 20}}, 10.0);
   ASSERT_FALSE(view.is_null());
   const std::string hold = view["id"];
-  EXPECT_TRUE(eventually([&] { return get_view(cli_, hold)["status"] == "finished"; }));
+  EXPECT_TRUE(eventually([&] { return get_view(cli_, hold)["status"] == "holding"; }));
   // Still simulating (holding the final target), past the horizon.
   EXPECT_TRUE(eventually([&] { return get_view(cli_, hold)["step"].get<int>() > 40; }));
 
   // Looping: the stream shows step 19 followed by step 0 back at the initial state, more than
-  // once, and the session never reports finished.
+  // once, and the session never reports holding.
   view = create_session(cli_, {{"horizon", 20}, {"on_end", "loop"}, {"initial_state", {0.5, 0, -0.5, 0, 0, 0}}}, 10.0);
   ASSERT_FALSE(view.is_null());
   const std::string loop = view["id"];
@@ -151,7 +151,7 @@ TEST_F(SessionsTest, HoldFinishesAndLoopRestarts) {
     const json frame = e.json();  // kept: a range-for over e.json()["steps"] would outlive the temporary
     for (const json& s : frame["steps"]) EXPECT_LT(s["n"].get<int>(), 20);
   }
-  for (const SseEvent& e : of(events, "status")) EXPECT_NE(e.json()["status"], "finished");
+  for (const SseEvent& e : of(events, "status")) EXPECT_NE(e.json()["status"], "holding");
 }
 
 TEST(SessionLimit, PastTheLimitIs503WithRetryAfter) {

@@ -18,6 +18,19 @@ using server::SessionClock;
 using server::StreamBatch;
 using server::StreamCursor;
 
+// Sanitizer builds run solves several times slower; real-time tests fly fewer cases there.
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+inline constexpr bool kInstrumented = true;
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer) || __has_feature(address_sanitizer)
+inline constexpr bool kInstrumented = true;
+#else
+inline constexpr bool kInstrumented = false;
+#endif
+#else
+inline constexpr bool kInstrumented = false;
+#endif
+
 inline std::unique_ptr<Session> start_session(const Spec& spec, server::SessionSettings settings = {}) {
   auto initial = server::plan_flight(std::make_shared<const Spec>(spec), 0, 0, spec.initial_state, 0);
   return std::make_unique<Session>("s-test", spec, 1.0, std::move(initial), settings);

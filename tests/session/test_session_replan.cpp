@@ -1,0 +1,159 @@
+// Live re-planning in real time: the old plan keeps flying while a re-solve runs, so the new plan
+// must start where the vehicle will be when it takes effect, not where it was when asked.
+#include "session_test_util.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include "quadlab/enum_names.hpp"
+
+namespace quadlab::test {
+namespace {
+
+using server::EditStatus;
+using server::SessionState;
+using server::Tracking;
+
+struct Flight {
+  std::unique_ptr<Session> session;
+  StreamCursor cursor;
+  int edit_step = 0;
+};
+
+// Steps a paused session to `steps` by command, so every flight starts its edit at a known step.
+void step_to(Session& s, int steps) {
+  for (int i = 0; i < steps; ++i) send(s, SessionAction::step);
+}
+
+Spec with_thrust_box(const Spec& s, double lo, double hi) {
+  Spec t = s;
+  t.controller.u_min = Vec2::Constant(lo);
+  t.controller.u_max = Vec2::Constant(hi);
+  return t;
+}
+
+struct Streamed {
+  std::vector<server::StepRecord> steps;
+  std::vector<server::StatusSnapshot> status;
+};
+
+// Everything streamed until the session has run past `until` (or `timeout`).
+Streamed stream_until(Session& s, StreamCursor& cursor, int until, std::chrono::seconds timeout) {
+  Streamed all;
+  const auto deadline = SessionClock::now() + timeout;
+  while (SessionClock::now() < deadline) {
+    StreamBatch b = read_batch(s, cursor);
+    all.steps.insert(all.steps.end(), b.steps.begin(), b.steps.end());
+    if (b.status) all.status.push_back(*b.status);
+    if (!all.steps.empty() && all.steps.back().n >= until) break;
+  }
+  return all;
+}
+
+bool said_off_plan(const Streamed& s) {
+  for (const auto& st : s.status)
+    if (st.tracking != Tracking::on_plan) return true;
+  return false;
+}
+
+// The defect: on the flip, thrust limits [0, 6] switched on at step 345 while flying
+// gave a "converged" plan that the vehicle could not follow (it ended at (22, −319)).
+TEST(SessionReplan, TheFlipSurvivesAThrustLimitEditAtEveryStepFrom300To400) {
+  const Spec flip = *scenario_spec("flip");
+  std::vector<Flight> flights;
+  for (int s = 300; s <= 400; s += kInstrumented ? 25 : 5) {
+    Flight f;
+    f.session = start_session(flip);
+    f.cursor = pause_and_follow(*f.session);
+    send(*f.session, SessionAction::reset);
+    step_to(*f.session, s);
+    read_batch(*f.session, f.cursor);  // the steps up to the edit
+    f.edit_step = s;
+    flights.push_back(std::move(f));
+  }
+  // All edits at once: the re-solves compete for the cores, as they would on a busy server, and
+  // the old plan flies on during each of them.
+  for (Flight& f : flights) {
+    ASSERT_EQ(f.session->edit([](const Spec& s) { return with_thrust_box(s, 0.0, 6.0); }, std::nullopt),
+              EditStatus::applied);
+    send(*f.session, SessionAction::resume);
+  }
+  int flown = 0;
+  for (Flight& f : flights) {
+    const Streamed got = stream_until(*f.session, f.cursor, flip.horizon + 20, std::chrono::seconds(30));
+    ASSERT_FALSE(got.steps.empty());
+    ASSERT_GE(got.steps.back().n, flip.horizon) << "edit at " << f.edit_step;
+    double worst = 0.0;
+    bool in_box = true;  // once the limited plan flies, every control is in [0, 6]
+    for (const auto& r : got.steps) {
+      worst = std::max({worst, std::abs(r.z[kX]), std::abs(r.z[kY])});
+      if (r.n > f.edit_step + 100) in_box = in_box && r.u.minCoeff() >= -1e-9 && r.u.maxCoeff() <= 6.0 + 1e-9;
+    }
+    EXPECT_TRUE(in_box) << "edit at " << f.edit_step;
+    const Vec6 end = got.steps.back().z;
+    const double miss = std::hypot(end[kX] - 3.0, end[kY]);
+    const bool good = worst <= 10.0 && miss <= 0.5;
+    flown += good ? 1 : 0;
+    // Where the edit could not be flown, the status must have said so while it happened.
+    EXPECT_TRUE(good || said_off_plan(got)) << "edit at " << f.edit_step << ": max |x|, |y| = " << worst
+                                            << " m, ended " << miss << " m from (3, 0), and tracking said on_plan";
+  }
+  // Most edits fly: before delay-aware re-plans, 7 of these 21 ended tens of metres away (now 20
+  // or 21 fly; the rest say so).
+  EXPECT_GE(flown, static_cast<int>(0.85 * static_cast<double>(flights.size()))) << flown << " of " << flights.size() << " edits flew to (3, 0)";
+}
+
+// LQR about hover cannot fly the flip's reference (it heads off to x ≈ −40 m); the status must
+// say lost soon after the vehicle leaves the region the targets span, (0..3, 0..3) plus 2 m.
+TEST(SessionReplan, LqrOnTheFlipIsReportedLostWithinOneSecondOfLeaving) {
+  Spec spec = *scenario_spec("flip");
+  spec.controller.type = ControllerType::lqr;
+  auto session = start_session(spec);
+  StreamCursor cursor = pause_and_follow(*session);
+  send(*session, SessionAction::reset);
+  step_to(*session, spec.horizon);
+  const StreamBatch b = read_batch(*session, cursor);
+  int left = -1;
+  for (const auto& r : b.steps) {
+    const bool outside = r.z[kX] < -2.0 || r.z[kX] > 5.0 || r.z[kY] < -2.0 || r.z[kY] > 5.0;
+    if (outside) {
+      left = r.n;
+      break;
+    }
+  }
+  ASSERT_GE(left, 0) << "LQR was expected to leave the flip's region";
+  // Step one by one from a fresh start and watch the status.
+  send(*session, SessionAction::reset);
+  int lost_at = -1;
+  for (int n = 0; n < spec.horizon && lost_at < 0; ++n) {
+    send(*session, SessionAction::step);
+    if (session->view().status.tracking == Tracking::lost) lost_at = n;
+  }
+  ASSERT_GE(lost_at, 0) << "never reported lost";
+  EXPECT_LE(lost_at, left + 100) << "left at step " << left << ", reported lost at " << lost_at;
+}
+
+// Past the horizon the hold law flies: the state is holding, and a vehicle pushed off the hold
+// target is off its plan until the hold law brings it back.
+TEST(SessionReplan, PastTheHorizonTheSessionIsHoldingAndAPushTakesItOffPlan) {
+  Spec spec = *scenario_spec("hover");
+  spec.horizon = 20;
+  auto session = start_session(spec);
+  StreamCursor cursor = pause_and_follow(*session);
+  send(*session, SessionAction::reset);
+  step_to(*session, 25);
+  EXPECT_EQ(session->view().status.state, SessionState::paused);
+  send(*session, SessionAction::resume);
+  EXPECT_EQ(session->view().status.state, SessionState::holding);
+  EXPECT_EQ(session->view().status.tracking, Tracking::on_plan);
+  send(*session, SessionAction::pause);
+  send(*session, SessionAction::push, server::Vec3(3.0, 0.0, 0.0));
+  for (int i = 0; i < 40; ++i) send(*session, SessionAction::step);  // 3 m/s carries it ≈ 0.5 m+ away
+  const auto v = session->view();
+  EXPECT_EQ(v.status.tracking, Tracking::off_plan) << "error " << v.status.tracking_error;
+  EXPECT_GT(v.status.tracking_error, 0.5);
+}
+
+}  // namespace
+}  // namespace quadlab::test
