@@ -21,7 +21,7 @@ test('starting a session forgets the old plan, run and charts, and the charts re
   app = deepFreeze({ ...app, run: { status: 'running' } });
   const next = starting(app, { scenario: 'flip', overrides: { horizon: 9 }, speed: 2 });
   assert.deepEqual([next.scenario, next.overrides, next.speed, next.plan, next.run], ['flip', { horizon: 9 }, 2, null, null]);
-  assert.deepEqual([next.cost.iterations, next.solves.revisions], [[], []]);
+  assert.deepEqual([next.cost.iterations, next.solves.n], [[], []]);
   assert.ok(next.cost.version > app.cost.version && next.solves.version > app.solves.version);
 });
 
@@ -38,7 +38,7 @@ test('a plan that did not converge is announced once per revision', () => {
     'ilqr did not converge (revision 1): max_iterations after 40 iterations', null, null,
     'ilqr did not converge (revision 3): diverged after 40 iterations',
   ]);
-  assert.deepEqual(app.solves.revisions, [1, 2, 3]);
+  assert.deepEqual(app.solves.n, [1, 2, 3]);
   assert.equal(initial.warned.size, 0, 'the announced revisions are a new set, not the input\'s');
 });
 

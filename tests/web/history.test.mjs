@@ -1,29 +1,49 @@
-// The solver charts' series: a de-duplication sequence and a restarting iLQR worked by hand.
+// The solver charts' series: de-duplication sequences (PATCHes and MPC windows) and a restarting
+// iLQR worked by hand.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { addIteration, addSolve, costOfPlan, emptyCost, emptySolves } from '../../web/src/history.js';
+import { MAX_REPLANS, addIteration, addSolve, costOfPlan, emptyCost, emptySolves } from '../../web/src/history.js';
 import { deepFreeze } from './freeze.mjs';
 
 const plan = (revision, cost, solveMs, iterations = 3) => deepFreeze({ revision, solver: { cost, solve_ms: solveMs, iterations } });
 
-test('one solve-time point per revision (worked by hand)', () => {
+test('one re-plan point per solve (worked by hand)', () => {
   const steps = [
-    // [plan, points after it]
-    [plan(0, 10, 5), [[0], [5]]], // the first plan
-    [plan(0, 10, 5.5), [[0], [5.5]]], // resent for the same revision (reconnect): its time is replaced
-    [plan(1, 10, 5.5), [[0], [5.5]]], // a speed-only PATCH re-announces the same solve: no point
-    [plan(2, 8, 7), [[0, 2], [5.5, 7]]], // a new solve
-    [plan(3, 8, 7, 4), [[0, 2, 3], [5.5, 7, 7]]], // same cost and time but other iterations: a new solve
-    [plan(1, 9, 6), [[0, 2, 3], [5.5, 7, 7]]], // an older revision arriving late: no point
+    // [plan, points after it: [n], [ms], [iterations]]
+    [plan(0, 10, 5), [[1], [5], [3]]], // the first plan
+    [plan(0, 10, 5.5), [[1], [5.5], [3]]], // resent for the same revision (reconnect): its time is replaced
+    [plan(1, 10, 5.5), [[1], [5.5], [3]]], // a speed-only PATCH re-announces the same solve: no point
+    [plan(2, 8, 7), [[1, 2], [5.5, 7], [3, 3]]], // a new solve
+    [plan(3, 8, 7, 4), [[1, 2, 3], [5.5, 7, 7], [3, 3, 4]]], // same cost and time but other iterations: a new solve
+    [plan(1, 9, 6), [[1, 2, 3], [5.5, 7, 7], [3, 3, 4]]], // an older revision arriving late: no point
   ];
   let solves = emptySolves(0);
   let previous = null;
-  steps.forEach(([p, [revisions, ms]], i) => {
+  steps.forEach(([p, [n, ms, iterations]], i) => {
     solves = deepFreeze(addSolve(solves, p, previous));
     previous = p;
-    assert.deepEqual([solves.revisions, solves.ms], [revisions, ms], `after plan ${i}`);
+    assert.deepEqual([solves.n, solves.ms, solves.iterations], [n, ms, iterations], `after plan ${i}`);
     assert.equal(solves.version, i + 1, 'every plan bumps the version, so the chart redraws');
   });
+});
+
+test('MPC: every re-plan of one revision is a point, a resent window is not, and the oldest fall off', () => {
+  const mpcPlan = (startStep, ms, iterations) => deepFreeze({ revision: 2, start_step: startStep, solver: { cost: startStep, solve_ms: ms, iterations } });
+  let solves = emptySolves(0);
+  let previous = null;
+  for (const p of [mpcPlan(0, 4, 3), mpcPlan(5, 2, 1), mpcPlan(5, 2, 1), mpcPlan(10, 3, 2)]) {
+    solves = addSolve(solves, p, previous);
+    previous = p;
+  }
+  assert.deepEqual([solves.n, solves.ms, solves.iterations], [[1, 2, 3], [4, 2, 3], [3, 1, 2]]);
+  for (let k = 3; k <= MAX_REPLANS + 10; k++) {
+    const p = mpcPlan(5 * k, 1, 1);
+    solves = addSolve(solves, p, previous);
+    previous = p;
+  }
+  assert.equal(solves.n.length, MAX_REPLANS);
+  assert.equal(solves.n.at(-1), MAX_REPLANS + 11, 'the count goes on past the cut');
+  assert.equal(solves.n[0], 12);
 });
 
 test('a plan\'s cost history becomes the cost chart under its revision', () => {

@@ -4,6 +4,7 @@
 import { mergeSpec } from './spec.js';
 import { addIteration, addSolve, costOfPlan, emptyCost, emptySolves } from './history.js';
 import { editAnswered, emptyLatency, planDrawn } from './latency.js';
+import { newEpisode, watchTracking } from './tracking.js';
 
 export function createApp() {
   return {
@@ -13,6 +14,7 @@ export function createApp() {
     spec: null, // the session's resolved spec
     plan: null, // the latest plan event
     run: null, // the latest status event
+    tracking: newEpisode(), // whether this episode's "lost" was announced
     cost: emptyCost(0),
     solves: emptySolves(0),
     latency: emptyLatency(),
@@ -26,15 +28,24 @@ export const withMetrics = (app, changes) => ({ ...app, metrics: { ...app.metric
 /** A new session is being started: nothing of the old one's plan, run or charts stays. */
 export function starting(app, { scenario, overrides, speed }) {
   return {
-    ...app, scenario, overrides, speed, plan: null, run: null,
+    ...app, scenario, overrides, speed, plan: null, run: null, tracking: newEpisode(),
     cost: emptyCost(app.cost.version + 1), solves: emptySolves(app.solves.version + 1), latency: emptyLatency(),
   };
 }
 
+/** A status event (or a session view). Returns {app, lost}: the notice when the vehicle was just lost, else null. */
+export function runArrived(app, run) {
+  const { watch, lost } = watchTracking(app.tracking, run, app.spec?.controller?.type ?? app.plan?.controller);
+  return { app: { ...app, run, tracking: watch }, lost };
+}
+
+// MPC stops each warm-started re-solve at its iteration budget by design: that is no warning.
+const expected = (plan) => plan.solver.status === 'converged' || (plan.controller === 'mpc' && plan.solver.status === 'max_iterations');
+
 /** A plan event. Returns {app, warning}: a message the first time a revision did not converge, else null. */
 export function planArrived(app, plan) {
   const { status, iterations } = plan.solver;
-  const warn = status !== 'converged' && !app.warned.has(plan.revision);
+  const warn = !expected(plan) && !app.warned.has(plan.revision);
   const next = {
     ...app, plan, cost: costOfPlan(app.cost, plan), solves: addSolve(app.solves, plan, app.plan),
     warned: warn ? new Set(app.warned).add(plan.revision) : app.warned,

@@ -9,6 +9,15 @@ const LOG_Q = [-2, 3]; // sliders move over log10 of the weight: 0.01 … 1000
 const LOG_R = [-3, 2];
 const DEFAULT_SEGMENT = -1; // "controller.Q": the weights used where no schedule segment applies
 const SPEEDS = { '0.25×': 0.25, '0.5×': 0.5, '1×': 1, '2×': 2, '4×': 4 };
+const CONTROLLERS = ['lqr', 'tvlqr', 'ilqr', 'mpc'];
+// controller.mpc's settings (steps and iterations), with their slider ranges. Shown before the
+// server's resolved values arrive, and for a server without MPC.
+const MPC = {
+  horizon: { min: 0, max: 1000, step: 10, label: 'horizon (steps, 0 = to the end)', fallback: 100 },
+  replan_every: { min: 1, max: 100, step: 1, label: 'replan every (steps)', fallback: 5 },
+  max_iterations: { min: 1, max: 50, step: 1, label: 'max iterations', fallback: 5 },
+  delay_steps: { min: 0, max: 50, step: 1, label: 'delay (steps)', fallback: 0 },
+};
 
 const params = {
   scenario: 'hover',
@@ -21,6 +30,7 @@ const params = {
   disturbance: false, magnitude: 1, period: 100, seed: 1,
   speed: 1,
   follow: false,
+  ...Object.fromEntries(Object.entries(MPC).map(([k, m]) => [`mpc_${k}`, m.fallback])),
 };
 
 let spec = null; // the session's resolved spec, kept in step with every edit we send
@@ -54,8 +64,17 @@ export function init(container, guiHandlers) {
 
   const setup = gui.addFolder('Scenario');
   controls.scenario = setup.add(params, 'scenario', ['hover']).onChange((name) => handlers.scenario(name));
-  controls.controller = setup.add(params, 'controller', ['lqr', 'tvlqr', 'ilqr'])
-    .onChange((type) => edit({ controller: { type } }));
+  controls.controller = setup.add(params, 'controller', CONTROLLERS)
+    .onChange((type) => {
+      controls.mpc.show(type === 'mpc');
+      edit({ controller: { type } });
+    });
+
+  controls.mpc = gui.addFolder('MPC');
+  for (const [key, m] of Object.entries(MPC)) {
+    controls.mpc.add(params, `mpc_${key}`, m.min, m.max, m.step).name(m.label)
+      .onChange((value) => edit({ controller: { mpc: { [key]: value } } }));
+  }
 
   const weights = gui.addFolder('Weights');
   controls.segment = weights.add(params, 'segment', { 'default Q': DEFAULT_SEGMENT }).name('segment')
@@ -132,10 +151,11 @@ export function load(nextSpec, { scenario, speed, fresh = false } = {}) {
   const Q = segment?.Q ?? ctl.Q;
   Q.forEach((v, i) => (params[`q${i}`] = clampLog(v, LOG_Q)));
   ctl.R.forEach((v, i) => (params[`r${i}`] = clampLog(v, LOG_R)));
-  const target = segment?.target ?? spec.reference?.target;
-  const editable = Boolean(segment) || spec.reference?.type === 'setpoint';
-  controls.target.show(editable && Boolean(target));
-  if (target) [params.targetX, params.targetY, params.targetTheta] = [target[0], target[2], target[4]];
+  showTarget();
+  controls.mpc.show(ctl.type === 'mpc');
+  for (const key of Object.keys(MPC)) {
+    if (Number.isFinite(ctl.mpc?.[key])) params[`mpc_${key}`] = ctl.mpc[key];
+  }
 
   params.limits = ctl.u_min !== null || ctl.u_max !== null;
   if (ctl.u_min !== null) params.uMin = firstValue(ctl.u_min);
@@ -146,6 +166,22 @@ export function load(nextSpec, { scenario, speed, fresh = false } = {}) {
 
   gui.controllersRecursive().forEach((c) => c.updateDisplay());
   labelWeights(Q, ctl.R);
+}
+
+// The Target folder shows the picked segment's target (or the setpoint), when there is one.
+function showTarget() {
+  const segment = segments()[params.segment];
+  const target = segment?.target ?? spec.reference?.target;
+  const editable = Boolean(segment) || spec.reference?.type === 'setpoint';
+  controls.target.show(editable && Boolean(target));
+  if (target) [params.targetX, params.targetY, params.targetTheta] = [target[0], target[2], target[4]];
+}
+
+/** An edit made in the scene (a dragged target): sent like the panel's, and the sliders follow it. */
+export function editFromScene(patch) {
+  edit(patch);
+  showTarget();
+  controls.target.controllers.forEach((c) => c.updateDisplay());
 }
 
 // The slider runs over log10; its label shows the real weight.

@@ -1,8 +1,9 @@
 // The solver charts' series, columnar for uPlot: cost per iteration of the newest solve, and
-// solve time per plan revision. `version` bumps on every update so the charts redraw lazily.
+// solve time and iterations per re-plan. `version` bumps on every update so the charts redraw lazily.
 
 export const emptyCost = (version) => ({ version, revision: null, iterations: [], costs: [] });
-export const emptySolves = (version) => ({ version, revisions: [], ms: [] });
+export const emptySolves = (version) => ({ version, n: [], ms: [], iterations: [], last: null });
+export const MAX_REPLANS = 600;
 
 // A speed-only PATCH re-announces the flying plan under a new revision: that is not a new solve.
 const sameSolve = (a, b) => Boolean(a) && a.cost === b.cost && a.solve_ms === b.solve_ms && a.iterations === b.iterations;
@@ -21,15 +22,29 @@ export function addIteration(cost, { revision, iteration, cost: value }) {
 }
 
 /**
- * The solve-time chart after `plan` arrived, `previous` being the plan before it (or null).
- * One point per revision: a plan resent for the newest revision (a reconnect) replaces its time;
- * a re-announced solve or an older revision than the newest adds nothing.
+ * The re-plan chart after `plan` arrived, `previous` being the plan before it (or null): one point
+ * per re-plan (x = its count since the session started), its solve time (ms) and iterations.
+ * A plan resent for the newest re-plan (same revision and start step: a reconnect) replaces its
+ * point; a re-announced solve (a speed-only PATCH) or an older revision than the newest adds
+ * nothing. An MPC session re-plans under one revision, each time from a later start step.
+ * Only the newest MAX_REPLANS points are kept (MPC re-plans up to ~30 times a second).
  */
 export function addSolve(solves, plan, previous) {
-  const { revisions, ms } = solves;
   const version = solves.version + 1;
-  const time = plan.solver.solve_ms;
-  if (revisions.at(-1) === plan.revision) return { version, revisions, ms: [...ms.slice(0, -1), time] };
-  if (sameSolve(previous?.solver, plan.solver) || revisions.at(-1) > plan.revision) return { ...solves, version };
-  return { version, revisions: [...revisions, plan.revision], ms: [...ms, time] };
+  const { revision, start_step: startStep = null } = plan;
+  const { solve_ms: time = null, iterations = null } = plan.solver;
+  const last = solves.last;
+  if (last && last.revision === revision && last.startStep === startStep) {
+    return { ...solves, version, ms: [...solves.ms.slice(0, -1), time], iterations: [...solves.iterations.slice(0, -1), iterations] };
+  }
+  const reannounced = previous && previous.start_step === plan.start_step && sameSolve(previous.solver, plan.solver);
+  if (reannounced || (last && last.revision > revision)) return { ...solves, version };
+  const cut = Math.max(0, solves.n.length + 1 - MAX_REPLANS);
+  return {
+    version,
+    n: [...solves.n.slice(cut), (solves.n.at(-1) ?? 0) + 1],
+    ms: [...solves.ms.slice(cut), time],
+    iterations: [...solves.iterations.slice(cut), iterations],
+    last: { revision, startStep },
+  };
 }

@@ -1,10 +1,12 @@
 // Wires the page together: the URL's settings → a live session → its events into the run log,
-// the page state (app.js), the scene, the plots and the status bar; panel edits → coalesced PATCHes.
+// the page state (app.js), the scene, the plots and the status bar; panel edits and dragged
+// targets → coalesced PATCHes.
 import './style.css';
 import * as api from './api.js';
 import {
-  createApp, patchAccepted, planArrived, planRendered, solverProgress, specEdited, starting, withMetrics,
+  createApp, patchAccepted, planArrived, planRendered, runArrived, solverProgress, specEdited, starting, withMetrics,
 } from './app.js';
+import { targetPatch } from './target_drag.js';
 import { Session } from './session.js';
 import { RunLog } from './state.js';
 import { mergeSpec } from './spec.js';
@@ -32,9 +34,11 @@ const session = new Session({
   },
   status: (run) => {
     const changed = run.status !== app.run?.status;
-    app = { ...app, run };
+    const { app: next, lost } = runArrived(app, run);
+    app = next;
     status.showRun(run, log.dropped);
-    if (changed) refreshPlots(); // rolling window while running, whole run otherwise
+    if (lost) status.toast('error', lost).classList.add('toast-lost');
+    if (changed) refreshPlots(); // rolling window while flying, whole run otherwise
   },
   serverError: (e) => status.toast('error', `Re-solve of revision ${e.revision} failed: ${e.message}`),
   connection: (state) => {
@@ -42,16 +46,18 @@ const session = new Session({
     status.setConnection(state);
   },
   failure: onFailure,
-  patched: (patch, revision, editTime) => {
+  patched: (patch, revision, editTime, view) => {
     const accepted = patchAccepted(app, patch, revision, editTime);
     app = accepted.app;
     writeUrlState(app);
     if (accepted.pending) status.showPending(revision); // the plan may be on screen already
+    // A new controller type brings settings the panel has not seen (controller.mpc's defaults).
+    if (patch.spec?.controller?.type && !session.pending) showSpec(view.spec);
   },
 });
 
 function refreshPlots() {
-  const live = app.run?.status === 'running';
+  const live = app.run?.status === 'running' || app.run?.status === 'holding'; // the hold law flies too
   plots.update({ log, live, limits: thrustLines(app.spec), cost: app.cost, solves: app.solves });
 }
 
@@ -126,6 +132,7 @@ async function main() {
   status.init(document);
   scene.init(document.querySelector('#scene'), {
     onPush: (impulse) => session.command('push', impulse),
+    onTargetDrag: (handle, x, y) => gui.editFromScene(targetPatch(app.spec, handle, x, y)),
     onPlanDrawn: (revision, time) => { app = planRendered(app, revision, time); },
     // The first streamed frame is on screen once the render after its pose has run.
     onVehicleDrawn: (time) => { app = withMetrics(app, { firstFrameMs: app.metrics.firstFrameMs ?? time }); },

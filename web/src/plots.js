@@ -1,5 +1,5 @@
 // uPlot charts of the run (time on x, cursors synced) and of the solver (cost per iteration,
-// solve time per re-solve). Data is columnar; setData runs once per animation frame at most.
+// solve time and iterations per re-plan). Data is columnar; setData runs once per animation frame at most.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 
@@ -13,6 +13,7 @@ const ref = (label, stroke) => line(label, stroke, { dash: DASH, width: 1 });
 const constant = (n, value) => new Array(n).fill(value ?? null);
 // A flat signal (hover at rest) gets a ±0.5 band instead of uPlot's 0…100 default.
 const yRange = (u, min, max) => (max - min < 1e-6 ? [min - 0.5, max + 0.5] : uPlot.rangeNum(min, max, 0.1, true));
+const fromZero = (u, min, max) => [0, max > 0 ? max * 1.1 : 1];
 const sci = (u, values) => values.map((v) => (v == null ? '' : v.toExponential(0)));
 
 // Each time chart: its series and how to cut its columns out of the RunLog from index i0.
@@ -84,18 +85,27 @@ export function init(root) {
       series: [{ label: 'iteration' }, line('iLQR cost', '#8fd16a', { points: { show: true, size: 4 } })],
     }, [[], []]),
   });
+  // One point per re-plan (each PATCH's re-solve; for MPC every re-plan of its moving window).
   charts.set('solves', {
     plot: makeChart(root.querySelector('#chart-solves'), {
-      scales: { x: { time: false } },
-      axes: [AXIS, { ...AXIS, size: 44 }],
-      series: [{ label: 'revision' }, line('solve (ms)', '#ffd54a', { points: { show: true, size: 5 } })],
-    }, [[], []]),
+      scales: { x: { time: false }, ms: { range: fromZero }, it: { range: fromZero } },
+      axes: [
+        { ...AXIS, label: 're-plan', labelSize: 14, size: 28 },
+        { ...AXIS, scale: 'ms', label: 'solve (ms)', labelSize: 14, size: 40 },
+        { ...AXIS, scale: 'it', side: 1, label: 'iterations', labelSize: 14, size: 40, grid: { show: false } },
+      ],
+      series: [
+        { label: 're-plan' },
+        line('solve (ms)', '#ffd54a', { scale: 'ms', points: { show: true, size: 4 } }),
+        line('iterations', '#4fc3f7', { scale: 'it', width: 1, points: { show: true, size: 3 } }),
+      ],
+    }, [[], [], []]),
   });
 }
 
 /**
  * model: {log (RunLog), live (rolling window?), limits: {hover, uMin, uMax},
- *         cost: {version, iterations[], costs[]}, solves: {version, revisions[], ms[]}}.
+ *         cost: {version, iterations[], costs[]}, solves: {version, n[], ms[], iterations[]}}.
  * Redraws on the next animation frame, only what changed.
  */
 export function update(next) {
@@ -122,7 +132,7 @@ function draw() {
     drawn.cost = cost.version;
   }
   if (solves.version !== drawn.solves) {
-    charts.get('solves').plot.setData([solves.revisions, solves.ms]);
+    charts.get('solves').plot.setData([solves.n, solves.ms, solves.iterations]);
     drawn.solves = solves.version;
   }
 }

@@ -1,7 +1,12 @@
 // The x–y plane seen from +z (y up) with an orthographic camera: metres on a grid, the vehicle
-// with its thrust arrows, the reference, the current plan as a ghost path and a fading trail.
+// with its thrust arrows, the reference (its targets draggable), the current plan as a ghost path,
+// a fading trail, and an arrow at the edge toward the vehicle when it is out of view.
 import * as THREE from 'three';
 import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
+import { PlanPath } from './plan_path.js';
+import { attachPointer } from './scene_pointer.js';
+import { createOffscreenArrow } from './offscreen.js';
+import { draggableTargets } from './target_drag.js';
 
 export const COLORS = {
   background: 0x10151b,
@@ -17,20 +22,22 @@ export const COLORS = {
 const VIEW_HEIGHT = 7; // metres visible vertically at zoom 1
 const TRAIL_POINTS = 600; // 6 s at dt = 0.01
 const ARROW_M_PER_N = 0.1; // thrust arrow length per newton (hover ≈ 0.29 m)
-const PUSH_GAIN = 1; // impulse in m/s per metre between the vehicle and the click
-const PUSH_MAX = 3; // m/s, so a far click is a shove and not a teleport
 
 let container, renderer, scene, camera, controls;
-let vehicle, arrows, planLine, trail, referenceGroup, desMarker;
+let vehicle, arrows, planPath, trail, referenceGroup, desMarker, offscreen;
+let handles = []; // the reference's draggable targets (target_drag.js)
 let hooks = {};
 let vehicleMoved = false; // a new pose waits for the next render (onVehicleDrawn)
 let dirty = true;
 let follow = false;
 let planRevision = null; // revision of a plan set but not yet rendered
 const position = new THREE.Vector2();
-const counters = { ticks: 0, renders: 0, renderMs: 0 }; // for the frame-rate figures
+const counters = { ticks: 0, renders: 0, renderMs: 0, plans: 0 }; // for the frame-rate figures and tests
 
-/** hooks: onPush(impulse [dvx, dvy, dω]), onPlanDrawn(revision, time), onVehicleDrawn(time). */
+/**
+ * hooks: onPush(impulse [dvx, dvy, dω]), onTargetDrag(handle, x, y) (a target marker dragged to
+ * (x, y) m), onPlanDrawn(revision, time), onVehicleDrawn(time).
+ */
 export function init(element, sceneHooks) {
   container = element;
   hooks = sceneHooks;
@@ -58,24 +65,23 @@ export function init(element, sceneHooks) {
   );
   scene.add(desMarker);
 
-  planLine = new THREE.Line(
-    new THREE.BufferGeometry(),
-    new THREE.LineBasicMaterial({ color: COLORS.plan, transparent: true, opacity: 0.5 }),
-  );
-  scene.add(planLine);
+  planPath = new PlanPath(new THREE.LineBasicMaterial({ color: COLORS.plan, transparent: true, opacity: 0.5 }));
+  scene.add(planPath.line);
 
   trail = makeTrail();
   scene.add(trail);
 
-  // Left button pushes (see onPointerUp); right or middle drag pans, the wheel zooms.
+  // The left button pushes or drags a target (scene_pointer.js); right or middle drag pans, the wheel zooms.
   controls = new OrbitControls(camera, renderer.domElement);
   controls.enableRotate = false;
   controls.zoomToCursor = true;
   controls.mouseButtons = { LEFT: null, MIDDLE: THREE.MOUSE.PAN, RIGHT: THREE.MOUSE.PAN };
   controls.addEventListener('change', () => (dirty = true));
 
-  renderer.domElement.addEventListener('pointerdown', onPointerDown);
-  renderer.domElement.addEventListener('pointerup', onPointerUp);
+  attachPointer(renderer.domElement, {
+    clientToWorld, worldToClient, handles: () => handles, vehicle: () => position,
+  }, { onPush: (impulse) => hooks.onPush?.(impulse), onTargetDrag: (...args) => hooks.onTargetDrag?.(...args) });
+  offscreen = createOffscreenArrow(container, () => centreOn(position.x, position.y));
   new ResizeObserver(onWindowResize).observe(container);
   onWindowResize();
   setVehicleModel(0.2);
@@ -109,6 +115,7 @@ function animate() {
   renderer.render(scene, camera);
   counters.renderMs += performance.now() - start;
   counters.renders++;
+  showOffscreen();
   if (planRevision !== null) {
     hooks.onPlanDrawn?.(planRevision, performance.now());
     planRevision = null;
@@ -157,10 +164,10 @@ export function showVehicle(z, u, zDes) {
   dirty = true;
 }
 
-/** The planned trajectory (rows of [x, vx, y, vy, θ, ω]) as a faint path. */
+/** The planned trajectory (rows of [x, vx, y, vy, θ, ω]) as a faint path; for MPC its window. */
 export function showPlan(plan) {
-  planLine.geometry.dispose();
-  planLine.geometry = new THREE.BufferGeometry().setFromPoints(plan.z.map((s) => new THREE.Vector3(s[0], s[2], 0)));
+  planPath.set(plan.z);
+  counters.plans++;
   planRevision = plan.revision;
   dirty = true;
 }
@@ -213,6 +220,7 @@ export function showReference(spec) {
   }
   const ref = spec.reference ?? {};
   const arm = spec.model?.arm ?? 0.2;
+  handles = draggableTargets(spec);
   if (ref.type === 'circle') {
     const curve = new THREE.EllipseCurve(0, 0, ref.radius, ref.radius);
     const circle = new THREE.LineLoop(
@@ -249,6 +257,22 @@ export function frame([xMin, yMin, xMax, yMax]) {
   dirty = true;
 }
 
+/** Pans the view (same zoom) to put (x, y) m at its centre. */
+export function centreOn(x, y) {
+  camera.position.set(x, y, camera.position.z);
+  controls.target.set(x, y, 0);
+  controls.update();
+  dirty = true;
+}
+
+// The arrow toward the vehicle, from the view as just rendered.
+function showOffscreen() {
+  const rect = renderer.domElement.getBoundingClientRect();
+  const c = worldToClient(position.x, position.y);
+  const centre = clientToWorld(rect.left + rect.width / 2, rect.top + rect.height / 2);
+  offscreen.update({ x: c.x - rect.left, y: c.y - rect.top }, centre.distanceTo(position));
+}
+
 export function setFollow(on) {
   follow = on;
   dirty = true;
@@ -268,24 +292,7 @@ export function worldToClient(x, y) {
   return { x: rect.left + ((p.x + 1) / 2) * rect.width, y: rect.top + ((1 - p.y) / 2) * rect.height };
 }
 
-let pressed = null;
-function onPointerDown(event) {
-  if (event.button === 0) pressed = event.pointerId;
-}
-
-// A click (or the end of a left drag) pushes the vehicle toward the pointer.
-function onPointerUp(event) {
-  if (event.button !== 0 || pressed !== event.pointerId) return;
-  pressed = null;
-  const offset = clientToWorld(event.clientX, event.clientY).sub(position);
-  const distance = offset.length();
-  if (distance < 1e-3) return;
-  const speed = Math.min(PUSH_GAIN * distance, PUSH_MAX);
-  offset.multiplyScalar(speed / distance);
-  hooks.onPush?.([offset.x, offset.y, 0]);
-}
-
-export const stats = () => ({ ...counters });
+export const stats = () => ({ ...counters, planPoints: planPath.length, planAllocations: planPath.allocations });
 
 /** Calls onFps(renders in the last second) once a second. */
 export function sampleFps(onFps) {

@@ -7,7 +7,7 @@ import { PATCH_RETRY_MS } from './retry.js';
 export class Session {
   /**
    * handlers: frame, plan, solver, status, serverError (the stream's `error` events),
-   * connection(state), view(sessionView), failure(ApiError, what), patched(patch, revision, editTime).
+   * connection(state), view(sessionView), failure(ApiError, what), patched(patch, revision, editTime, view).
    */
   constructor(handlers) {
     this.handlers = handlers;
@@ -79,7 +79,7 @@ export class Session {
       const view = await api.patchSession(id, patch);
       if (id === this.id) {
         this.handlers.view(view);
-        this.handlers.patched(patch, view.revision, editTime);
+        this.handlers.patched(patch, view.revision, editTime, view);
       }
     } catch (err) {
       if (err.code === 'too_many_requests') {

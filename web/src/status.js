@@ -1,4 +1,5 @@
-// The status bar (run, solver, connection) and the toasts that show every error to the user.
+// The status bar (run and tracking, solver, connection) and the toasts that show every error to the user.
+import { trackingText } from './tracking.js';
 
 const TOAST_MS = { info: 4000, warn: 10000, error: 15000 };
 let el = {};
@@ -16,7 +17,7 @@ export function init(root) {
   };
 }
 
-/** kind: 'info' | 'warn' | 'error'. Errors stay for 15 s or until dismissed. */
+/** kind: 'info' | 'warn' | 'error'. Errors stay for 15 s or until dismissed. Returns the toast's element. */
 export function toast(kind, message) {
   const item = document.createElement('div');
   item.className = `toast toast-${kind}`;
@@ -32,6 +33,7 @@ export function toast(kind, message) {
   // Keep the stack short: the oldest goes first.
   while (el.toasts.children.length > 5) el.toasts.firstChild.remove();
   setTimeout(() => item.remove(), TOAST_MS[kind]);
+  return item;
 }
 
 /** A server error as the user should read it: what failed, the server's message, the field. */
@@ -40,11 +42,17 @@ export function describe(err, what) {
   return `${what}: ${err.message}${field} (${err.code ?? 'error'})`;
 }
 
-export function showRun({ status, t, step, speed, realtime_factor: rt }, dropped) {
+/** The run pill: status (holding after the horizon), tracking and its error, clock, speed. Its colour is the tracking's. */
+export function showRun(run, dropped) {
+  const { status, t, step, speed, realtime_factor: rt } = run;
+  const tracking = trackingText(run);
+  const trackingPart = tracking ? ` · ${tracking}` : '';
   const rtText = rt ? ` · real-time ×${rt.toFixed(2)}` : '';
   const droppedText = dropped ? ` · ${dropped} steps dropped` : '';
-  el.run.textContent = `${status} · t = ${t.toFixed(2)} s · step ${step} · ${speed}×${rtText}${droppedText}`;
+  el.run.textContent = `${status}${trackingPart} · t = ${t.toFixed(2)} s · step ${step} · ${speed}×${rtText}${droppedText}`;
   el.run.dataset.status = status;
+  if (tracking) el.run.dataset.tracking = run.tracking;
+  else delete el.run.dataset.tracking;
 }
 
 export function showSolver(plan) {
