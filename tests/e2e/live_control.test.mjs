@@ -109,6 +109,35 @@ describe('live control (issue 9)', () => {
     });
   });
 
+  test('flip: dragging the final marker moves the last segment\'s target and iLQR re-plans to it', async () => {
+    await withPage('#scenario=flip', async (page) => {
+      const seen = watchRequests(page);
+      const before = await debug(page, () => window.__quadlab.app.spec.controller.schedule);
+      const [tx, , ty] = before.at(-1).target; // (3, 0), θ = 2π
+      const from = await toClient(page, tx, ty);
+      const to = await toClient(page, tx, ty + 1);
+      await page.mouse.move(from.x, from.y);
+      await page.mouse.down();
+      await page.mouse.move(to.x, to.y, { steps: 6 });
+      await page.mouse.up();
+      await page.waitForFunction(() => window.__quadlab.app.overrides.controller?.schedule, null, { timeout: 5000 });
+      await sleep(300);
+      assert.equal(seen.pushes.length, 0, 'no push');
+      const last = seen.patches.at(-1);
+      const schedule = last.body.spec.controller.schedule;
+      assert.equal(schedule.length, before.length, 'the whole schedule is sent (arrays replace)');
+      assert.deepEqual(schedule.slice(0, -1), before.slice(0, -1), 'the other segments are unchanged');
+      const target = schedule.at(-1).target;
+      assert.ok(Math.abs(target[0] - tx) < 0.05 && Math.abs(target[2] - (ty + 1)) < 0.05, `final target ${target}`);
+      assert.equal(target[4], before.at(-1).target[4], 'θ = 2π kept');
+      const answer = await (await last.req.response()).json();
+      await page.waitForFunction((rev) => window.__quadlab.app.plan.revision >= rev, answer.revision, { timeout: 30_000 });
+      const end = (await debug(page, () => window.__quadlab.app.plan)).z.at(-1);
+      assert.ok(Math.hypot(end[0] - target[0], end[2] - target[2]) < 0.3, `the new plan ends at (${end[0]}, ${end[2]})`);
+      await page.screenshot({ path: screenshotPath('flip-target-dragged') });
+    });
+  });
+
   test('a vehicle pushed off screen gets an arrow at the edge pointing at it, with its distance', async () => {
     await withPage('#scenario=hover', async (page) => {
       assert.equal(await page.locator('#offscreen').isVisible(), false, 'no arrow while the vehicle is in view');
