@@ -2,7 +2,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import {
-  createApp, patchAccepted, planArrived, planRendered, solverProgress, specEdited, starting,
+  createApp, patchAccepted, planArrived, planRendered, runArrived, solverProgress, specEdited, starting,
 } from '../../web/src/app.js';
 import { deepFreeze } from './freeze.mjs';
 
@@ -67,4 +67,31 @@ test('a panel edit shows in the spec at once and in the overrides only once acce
   const next = specEdited(app, { controller: { u_max: 6 } });
   assert.deepEqual(next.spec, { controller: { type: 'lqr', u_max: 6 } });
   assert.deepEqual(next.overrides, {});
+});
+
+test('MPC re-plans stopped at their iteration budget are no warning; a diverged one is', () => {
+  const mpc = (revision, status, startStep) => deepFreeze({ ...plan(revision, status), controller: 'mpc', start_step: startStep });
+  let app = createApp();
+  const warnings = [];
+  for (const p of [mpc(1, 'max_iterations', 0), mpc(1, 'max_iterations', 5), mpc(1, 'diverged', 10)]) {
+    const out = planArrived(app, p);
+    app = out.app;
+    warnings.push(out.warning);
+  }
+  assert.deepEqual(warnings, [null, null, 'mpc did not converge (revision 1): diverged after 40 iterations']);
+  assert.deepEqual(app.solves.n, [1, 2, 3], 'each re-plan of the window is a point');
+});
+
+test('status events: the run is kept, and "lost" is announced once until a new session', () => {
+  let app = deepFreeze({ ...createApp(), spec: { controller: { type: 'lqr' } } });
+  const notices = [];
+  for (const run of [{ step: 10, tracking: 'on_plan' }, { step: 90, tracking: 'lost', tracking_error: 12 }, { step: 150, tracking: 'lost' }]) {
+    const out = runArrived(app, deepFreeze({ status: 'running', ...run }));
+    app = out.app;
+    notices.push(out.lost);
+  }
+  assert.deepEqual(notices, [null, 'The vehicle left its plan by 12 m: LQR cannot fly this reference; try iLQR or MPC, or reset', null]);
+  assert.equal(app.run.step, 150);
+  app = starting(app, { scenario: 'hover', overrides: {}, speed: 1 });
+  assert.ok(runArrived(app, { status: 'running', step: 200, tracking: 'lost' }).lost, 'a new session is a new episode');
 });
