@@ -13,6 +13,7 @@ const ref = (label, stroke) => line(label, stroke, { dash: DASH, width: 1 });
 const constant = (n, value) => new Array(n).fill(value ?? null);
 // A flat signal (hover at rest) gets a ±0.5 band instead of uPlot's 0…100 default.
 const yRange = (u, min, max) => (max - min < 1e-6 ? [min - 0.5, max + 0.5] : uPlot.rangeNum(min, max, 0.1, true));
+const WHOLE = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000]; // re-plans are counted
 const fromZero = (u, min, max) => [0, max > 0 ? max * 1.1 : 1];
 const sci = (u, values) => values.map((v) => (v == null ? '' : v.toExponential(0)));
 
@@ -90,7 +91,7 @@ export function init(root) {
     plot: makeChart(root.querySelector('#chart-solves'), {
       scales: { x: { time: false }, ms: { range: fromZero }, it: { range: fromZero } },
       axes: [
-        { ...AXIS, label: 're-plan', labelSize: 14, size: 28 },
+        { ...AXIS, label: 're-plan', labelSize: 14, size: 28, incrs: WHOLE },
         { ...AXIS, scale: 'ms', label: 'solve (ms)', labelSize: 14, size: 40 },
         { ...AXIS, scale: 'it', side: 1, label: 'iterations', labelSize: 14, size: 40, grid: { show: false } },
       ],
