@@ -70,6 +70,8 @@ class IlqrSolver {
   }
 
   const IlqrSettings& settings() const { return settings_; }
+  // The iteration cap of later solves (MPC: a full first solve, then short warm re-solves).
+  void set_max_iterations(int max_iterations) { settings_.max_iterations = max_iterations; }
 
   // Sizes the workspace for horizon N. solve() does it too; a caller that keeps one solver (a
   // live session re-planning) calls it once, and then no solve of horizon ≤ N allocates.
@@ -249,8 +251,8 @@ class IlqrSolver {
     const Problem& p = *problem_;
     const bool limited = p.limited();
     Value V_N;
-    V_N.Vxx = p.q[N_].asDiagonal();
-    V_N.Vx = p.q[N_].cwiseProduct(sol_.z[N_] - p.z_des[N_]);
+    V_N.Vxx = p.terminal_hessian();
+    V_N.Vx = p.terminal_gradient(sol_.z[N_]);
     if constexpr (kHasEulerPath) {
       if (euler_) {
         // The sweep with each stage's A, B and cost derivatives formed in place (no stage array).

@@ -1,6 +1,8 @@
 #pragma once
 // From a spec to a closed-loop policy: LQR, TV-LQR or iLQR, over the steps start..N from a given
-// state. A whole run plans from step 0; a live session re-plans from where the vehicle is.
+// state; MPC, over one window start..end of them (mpc.hpp re-solves the windows). A whole run
+// plans from step 0; a live session re-plans from where the vehicle is.
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <span>
@@ -24,12 +26,14 @@ struct SolverReport {
   std::vector<IterationInfo> log;  // iLQR only
 };
 
+// A plan over the steps start..end, where end = N except for MPC's window (mpc_window_end); its
+// problem, policy and trajectories are indexed from 0 = step start.
 struct Plan {
   int start_step = 0;
-  Problem problem;        // over steps start..N
-  Policy policy;          // steps start..N−1, indexed from 0
-  std::vector<Vec6> z;    // the planned (nominal, push-free) trajectory, N − start + 1
-  std::vector<Vec2> u;    // N − start
+  Problem problem;        // over steps start..end
+  Policy policy;          // steps start..end−1, indexed from 0
+  std::vector<Vec6> z;    // the planned (nominal, push-free) trajectory, end − start + 1
+  std::vector<Vec2> u;    // end − start
   SolverReport solver;
   std::optional<LqrSolution> lqr;  // the LQR controller's gains
 };
@@ -66,6 +70,23 @@ inline HoldLaw hold_law(const Spec& spec) {
   return h;
 }
 
+// MPC's window from step n: steps n..end with end = min(n + mpc.horizon, N), or N when
+// mpc.horizon is 0 (a shrinking horizon).
+inline int mpc_window_end(const Spec& spec, int n) {
+  const int h = spec.controller.mpc.horizon;
+  return h <= 0 ? spec.horizon : std::min(n + h, spec.horizon);
+}
+
+// The terminal Hessian of an MPC window ending at step `end` < N: the infinite-horizon LQR's P
+// about hover with Q = weight_at(end) and R, i.e. ½ z̄ᵀ P z̄ stands in for the cost of the steps
+// the window cuts off. nullopt at end = N (the problem's own q[N]) or if the DARE has no finite P.
+inline std::optional<Mat6> mpc_terminal_P(const Spec& spec, int end) {
+  if (end >= spec.horizon) return std::nullopt;
+  const LqrSolution lqr = hover_lqr(spec.model, weight_at(spec, end), spec.controller.R);
+  if (!lqr.P.allFinite()) return std::nullopt;
+  return lqr.P;
+}
+
 namespace detail {
 
 inline double ms_since(std::chrono::steady_clock::time_point t0) {
@@ -93,6 +114,23 @@ inline void predict(const PlanarQuadrotor& model, Plan& plan) {
   plan.solver.cost = plan.problem.cost(plan.z, plan.u);
 }
 
+// An iLQR solution as a plan: z_ref, u_ref = the planned trajectory, K = the gains, the thrust box.
+inline void adopt(Plan& plan, const Solution& sol) {
+  const int N = static_cast<int>(sol.u.size());
+  plan.policy.z_ref.assign(sol.z.begin(), sol.z.begin() + N);
+  plan.policy.u_ref.assign(sol.u.begin(), sol.u.end());
+  plan.policy.K.assign(sol.K.begin(), sol.K.end());
+  plan.policy.u_min = plan.problem.u_min;
+  plan.policy.u_max = plan.problem.u_max;
+  plan.policy.stationary = false;
+  plan.z.assign(sol.z.begin(), sol.z.end());
+  plan.u.assign(sol.u.begin(), sol.u.end());
+  plan.solver.status = sol.status;
+  plan.solver.iterations = sol.iterations;
+  plan.solver.cost = sol.cost;
+  plan.solver.log.assign(sol.log.begin(), sol.log.end());
+}
+
 inline std::vector<Vec2> initial_controls(const Spec& spec, const Problem& p, std::span<const Vec2> warm) {
   const int N = p.horizon();
   if (static_cast<int>(warm.size()) == N) return {warm.begin(), warm.end()};
@@ -103,13 +141,21 @@ inline std::vector<Vec2> initial_controls(const Spec& spec, const Problem& p, st
 }  // namespace detail
 
 // warm_u (size N − start) warm-starts iLQR; otherwise the spec's initial_controls are used.
+// MPC plans the single window start..mpc_window_end(start) with the full controller.max_iterations
+// (warm_u's first end − start controls warm-start it); MpcPlanner re-solves the later windows.
 inline Plan make_plan(const Spec& spec, const Vec6& z_start, int start = 0, const IterationCallback& callback = {},
                       std::span<const Vec2> warm_u = {}) {
   const auto t0 = std::chrono::steady_clock::now();
   const PlanarQuadrotor model(spec.model);
   Plan plan;
   plan.start_step = start;
-  plan.problem = make_problem(spec, z_start, start);
+  const bool mpc = spec.controller.type == ControllerType::mpc;
+  const int end = mpc ? mpc_window_end(spec, start) : spec.horizon;
+  plan.problem = make_problem(spec, z_start, start, end);
+  if (mpc) {
+    plan.problem.P_terminal = mpc_terminal_P(spec, end);
+    if (warm_u.size() > static_cast<std::size_t>(end - start)) warm_u = warm_u.first(end - start);
+  }
   const Problem& p = plan.problem;
   const int N = p.horizon();
   switch (spec.controller.type) {
@@ -130,21 +176,14 @@ inline Plan make_plan(const Spec& spec, const Vec6& z_start, int start = 0, cons
       detail::predict(model, plan);
       break;
     }
-    case ControllerType::ilqr: {
+    case ControllerType::ilqr:
+    case ControllerType::mpc: {
       IlqrSettings settings;
       settings.max_iterations = spec.controller.max_iterations;
       settings.tolerance = spec.controller.tolerance;
       IlqrSolver solver(model, settings);
       const std::vector<Vec2> u0 = detail::initial_controls(spec, p, warm_u);
-      const Solution& sol = solver.solve(p, u0, callback);
-      plan.policy.z_ref.assign(sol.z.begin(), sol.z.begin() + N);
-      plan.policy.u_ref = sol.u;
-      plan.policy.K = sol.K;
-      plan.policy.u_min = p.u_min;
-      plan.policy.u_max = p.u_max;
-      plan.z = sol.z;
-      plan.u = sol.u;
-      plan.solver = {sol.status, sol.iterations, sol.cost, 0.0, sol.log};
+      detail::adopt(plan, solver.solve(p, u0, callback));
       break;
     }
   }

@@ -32,6 +32,8 @@ inline Spec lqr_base() {
   s.controller.type = ControllerType::lqr;
   s.controller.Q = vec6(100, 10, 100, 10, 10, 1);
   s.controller.R = Vec2::Ones();
+  // MPC: a 1 s sliding window re-solved every step with one warm iteration (≈0.1 ms a step).
+  s.controller.mpc = {.horizon = 100, .replan_every = 1, .max_iterations = 1, .delay_steps = 0};
   return s;
 }
 
@@ -62,6 +64,8 @@ inline Spec ilqr_task(const char* name, std::vector<Segment> schedule) {
   s.controller.Q = vec6(5, 2, 5, 2, 2, 2);
   s.controller.R = Vec2::Ones();
   s.controller.schedule = std::move(schedule);
+  // MPC: a shrinking horizon to N (the plain iLQR problem's tail), re-solved every 10 steps.
+  s.controller.mpc = {.horizon = 0, .replan_every = 10, .max_iterations = 2, .delay_steps = 0};
   return s;
 }
 

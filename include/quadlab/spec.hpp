@@ -13,7 +13,7 @@
 
 namespace quadlab {
 
-enum class ControllerType { lqr, tvlqr, ilqr };
+enum class ControllerType { lqr, tvlqr, ilqr, mpc };
 enum class InitialControls { hover, zeros };
 enum class ReferenceType {
   setpoint,  // z_des = target at every step
@@ -22,7 +22,7 @@ enum class ReferenceType {
 };
 enum class OnEnd { hold, loop };  // what a live session does when the horizon ends
 
-template <> struct EnumNames<ControllerType> { static constexpr std::array<std::string_view, 3> names{"lqr", "tvlqr", "ilqr"}; };
+template <> struct EnumNames<ControllerType> { static constexpr std::array<std::string_view, 4> names{"lqr", "tvlqr", "ilqr", "mpc"}; };
 template <> struct EnumNames<InitialControls> { static constexpr std::array<std::string_view, 2> names{"hover", "zeros"}; };
 template <> struct EnumNames<ReferenceType> { static constexpr std::array<std::string_view, 3> names{"setpoint", "circle", "schedule"}; };
 template <> struct EnumNames<OnEnd> { static constexpr std::array<std::string_view, 2> names{"hold", "loop"}; };
@@ -43,6 +43,16 @@ struct ReferenceSpec {
   double theta = 0.0;      // rad, the orientation asked for along the circle
 };
 
+// Receding-horizon iLQR (controller "mpc", mpc.hpp): re-solve a window of the problem every
+// replan_every steps from the measured state, warm-started from the previous window.
+struct MpcSettings {
+  int horizon = 100;        // steps in the window; 0: to the scenario's end N (a shrinking horizon)
+  int replan_every = 1;     // steps between re-solves (≥ 1)
+  int max_iterations = 1;   // iLQR iterations per warm re-solve (the first solve uses controller.max_iterations)
+  int delay_steps = 0;      // whole runs: a re-solve decided at step n starts from the state predicted
+                            // at n + delay_steps and takes effect there (compute latency)
+};
+
 struct ControllerSpec {
   ControllerType type = ControllerType::lqr;
   Vec6 Q = Vec6::Ones();  // diagonal, where no schedule segment covers a step
@@ -53,6 +63,7 @@ struct ControllerSpec {
   int max_iterations = 100;  // iLQR
   double tolerance = 1e-6;   // iLQR: stop when the relative cost decrease falls below this
   InitialControls initial_controls = InitialControls::hover;
+  MpcSettings mpc;
 
   bool limited() const { return (u_min.array() > -INFINITY).any() || (u_max.array() < INFINITY).any(); }
 };

@@ -21,7 +21,7 @@ template <class Dynamics>
 TvlqrSolution tvlqr(const Dynamics& dynamics, const Problem& p) {
   const int N = p.horizon();
   Value V_N;
-  V_N.Vxx = p.q[N].asDiagonal();
+  V_N.Vxx = p.terminal_hessian();
   TvlqrSolution sol;
   sol.K.assign(N, Mat26::Zero());
   sol.k.assign(N, Vec2::Zero());
