@@ -8,6 +8,7 @@
 #include <new>
 
 #include "quadlab/ilqr.hpp"
+#include "quadlab/mpc.hpp"
 #include "flip_problem.hpp"
 #include "quadlab/scenarios.hpp"
 
@@ -58,6 +59,25 @@ TEST(IlqrAllocation, ASolveWithAReservedWorkspaceDoesNotAllocate) {
       EXPECT_EQ(sol.status, SolveStatus::converged);
       EXPECT_EQ(allocated, 0) << (limited ? "limited, " : "free, ") << run;
     }
+  }
+}
+
+// MPC's steady state: once the planner has solved its largest window, re-solves (the window's
+// problem, the DARE terminal from its cache, the warm start, the plan copies) allocate nothing.
+TEST(IlqrAllocation, MpcReSolvesDoNotAllocate) {
+  for (const char* name : {"circle", "flip"}) {
+    Spec spec = *scenario_spec(name);
+    spec.controller.type = ControllerType::mpc;
+    spec.controller.u_min = Vec2::Zero();
+    spec.controller.u_max = Vec2::Constant(10.0);
+    MpcPlanner planner(spec);
+    Vec6 z = planner.solve(spec.initial_state, 0).z[1];
+    const long before = g_allocations.load();
+    for (int n = 1; n < 300; ++n) {
+      const Plan& plan = planner.solve(z, n);
+      z = plan.z[1];
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0) << name;
   }
 }
 
