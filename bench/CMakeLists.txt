@@ -6,5 +6,6 @@ add_executable(quadlab_bench
   bench_lqr.cpp
   bench_tvlqr.cpp
   bench_closed_loop.cpp
+  bench_mpc.cpp
 )
 target_link_libraries(quadlab_bench PRIVATE quadlab::core benchmark::benchmark_main)
