@@ -61,6 +61,12 @@ json result_to_json(const Spec& spec, const RunResult& result) {
     j["gains"] = {{"K", json_matrix(result.plan.lqr->K)},
                   {"P", json_matrix(result.plan.lqr->P)},
                   {"spectral_radius", result.plan.lqr->spectral_radius}};
+  if (result.mpc) {
+    const MpcStats& m = *result.mpc;
+    j["mpc"] = {{"replans", m.replans},
+                {"iterations", m.iterations},
+                {"solve_ms", {{"p50", m.solve_ms_p50}, {"p99", m.solve_ms_p99}, {"max", m.solve_ms_max}}}};
+  }
   return j;
 }
 

@@ -81,9 +81,21 @@ void merge_reference(ReferenceSpec& r, const json& v, const std::string& path) {
   }
 }
 
+void merge_mpc(MpcSettings& m, const json& v, const std::string& path) {
+  f::expect_object(v, path, {"horizon", "replan_every", "max_iterations", "delay_steps"});
+  for (const auto& [key, x] : v.items()) {
+    const std::string at = f::member(path, key);
+    if (key == "horizon") m.horizon = f::integer(x, at);
+    else if (key == "replan_every") m.replan_every = f::integer(x, at);
+    else if (key == "max_iterations") m.max_iterations = f::integer(x, at);
+    else m.delay_steps = f::integer(x, at);
+  }
+}
+
 void merge_controller(ControllerSpec& c, const json& v, const std::string& path) {
   f::expect_object(v, path,
-                   {"type", "Q", "R", "schedule", "u_min", "u_max", "max_iterations", "tolerance", "initial_controls"});
+                   {"type", "Q", "R", "schedule", "u_min", "u_max", "max_iterations", "tolerance", "initial_controls",
+                    "mpc"});
   for (const auto& [key, x] : v.items()) {
     const std::string at = f::member(path, key);
     if (key == "type") c.type = f::enum_value<ControllerType>(x, at);
@@ -94,6 +106,7 @@ void merge_controller(ControllerSpec& c, const json& v, const std::string& path)
     else if (key == "max_iterations") c.max_iterations = f::integer(x, at);
     else if (key == "tolerance") c.tolerance = f::number(x, at);
     else if (key == "initial_controls") c.initial_controls = f::enum_value<InitialControls>(x, at);
+    else if (key == "mpc") merge_mpc(c.mpc, x, at);
     else {
       if (!x.is_array()) throw invalid_field(at, "must be an array of segments");
       c.schedule.clear();
@@ -148,7 +161,10 @@ json spec_to_json(const Spec& s) {
        {{"type", name_of(c.type)}, {"Q", vec(c.Q)}, {"R", vec(c.R)},
         {"schedule", schedule}, {"u_min", limit_to_json(c.u_min)}, {"u_max", limit_to_json(c.u_max)},
         {"max_iterations", c.max_iterations}, {"tolerance", c.tolerance},
-        {"initial_controls", name_of(c.initial_controls)}}},
+        {"initial_controls", name_of(c.initial_controls)},
+        {"mpc",
+         {{"horizon", c.mpc.horizon}, {"replan_every", c.mpc.replan_every},
+          {"max_iterations", c.mpc.max_iterations}, {"delay_steps", c.mpc.delay_steps}}}}},
       {"disturbance",
        {{"enabled", s.disturbance.enabled}, {"period_steps", s.disturbance.period_steps},
         {"magnitude", s.disturbance.magnitude}, {"seed", s.disturbance.seed}}},

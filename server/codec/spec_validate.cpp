@@ -1,5 +1,6 @@
 // The one validator of a complete spec, shared by the CLI, POST /api/runs and the live sessions.
 // It names the first field at fault the way a client wrote it: "controller.schedule[2].Q[4]".
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -66,6 +67,43 @@ void validate_limits(const ControllerSpec& c, const std::string& path) {
   }
 }
 
+// The work of an MPC run in steps × iterations: the first window's full solve, plus, for every
+// re-solve, its window × (mpc.max_iterations + 1) (the + 1: the warm start's rollout and the
+// window's problem and plan copies cost about one more pass). Stops counting past `cap`.
+long long mpc_resolve_work(const ControllerSpec& c, int N, long long cap) {
+  const MpcSettings& m = c.mpc;
+  long long work = 0;
+  for (long long n = m.replan_every; n + m.delay_steps < N && work <= cap; n += m.replan_every) {
+    const long long start = n + m.delay_steps;
+    const long long end = m.horizon == 0 ? N : std::min<long long>(start + m.horizon, N);
+    work += (end - start) * (m.max_iterations + 1LL);
+  }
+  return work;
+}
+
+// controller.mpc's ranges; for controller mpc, the run's work against the budget.
+void validate_mpc(const ControllerSpec& c, int horizon, const std::string& controller_path) {
+  const MpcSettings& m = c.mpc;
+  const std::string path = member(controller_path, "mpc");
+  require(m.horizon >= 0 && m.horizon <= kMaxHorizon, member(path, "horizon"),
+          "must be between 0 (to the end of the scenario) and " + std::to_string(kMaxHorizon) + " steps");
+  require(m.replan_every >= 1 && m.replan_every <= kMaxHorizon, member(path, "replan_every"),
+          "must be between 1 and " + std::to_string(kMaxHorizon) + " steps");
+  require(m.max_iterations >= 1 && m.max_iterations <= 1000, member(path, "max_iterations"), "must be between 1 and 1000");
+  require(m.delay_steps >= 0 && m.delay_steps <= kMaxHorizon, member(path, "delay_steps"),
+          "must be between 0 and " + std::to_string(kMaxHorizon) + " steps");
+  if (c.type != ControllerType::mpc) return;
+  const long long first = static_cast<long long>(m.horizon == 0 ? horizon : std::min(m.horizon, horizon)) * c.max_iterations;
+  require(first <= kIlqrWorkBudget, member(controller_path, "max_iterations"),
+          "first window × max_iterations = " + std::to_string(first) + " exceeds the work budget of " +
+              std::to_string(kIlqrWorkBudget) + "; lower max_iterations or controller.mpc.horizon");
+  const long long work = first + mpc_resolve_work(c, horizon, kIlqrWorkBudget);
+  require(work <= kIlqrWorkBudget, member(path, "max_iterations"),
+          "the MPC work (first window × controller.max_iterations + Σ re-solve window × (max_iterations + 1)) = " +
+              std::to_string(work) + " exceeds the work budget of " + std::to_string(kIlqrWorkBudget) +
+              "; raise replan_every or lower horizon or max_iterations");
+}
+
 void validate_controller(const ControllerSpec& c, int horizon, const std::string& path) {
   require_each(c.Q, member(path, "Q"), non_negative, "must be ≥ 0 (Q is positive semi-definite)");
   require_each(c.R, member(path, "R"), positive, "must be > 0 (R is positive definite)");
@@ -84,6 +122,7 @@ void validate_controller(const ControllerSpec& c, int horizon, const std::string
             "horizon × max_iterations = " + std::to_string(work) + " exceeds the iLQR work budget of " +
                 std::to_string(kIlqrWorkBudget) + "; lower max_iterations or the horizon");
   }
+  validate_mpc(c, horizon, path);
 }
 
 void validate_disturbance(const DisturbanceSpec& d, const std::string& path) {
