@@ -50,7 +50,17 @@ constexpr const char* kSchemas = R"json({
     "max_iterations": {"type": "integer", "minimum": 1, "maximum": 1000,
       "description": "iLQR; horizon × max_iterations must stay within the work budget"},
     "tolerance": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
-    "initial_controls": {"type": "string"}}},
+    "initial_controls": {"type": "string"},
+    "mpc": {"$ref": "#/components/schemas/MpcSettings"}}},
+  "MpcSettings": {"type": "object", "additionalProperties": false,
+    "description": "controller mpc: receding-horizon iLQR; the run's work must stay within the work budget",
+    "properties": {
+      "horizon": {"type": "integer", "minimum": 0, "description": "steps in the window; 0: to the end (shrinking)"},
+      "replan_every": {"type": "integer", "minimum": 1, "description": "steps between re-solves"},
+      "max_iterations": {"type": "integer", "minimum": 1, "maximum": 1000,
+        "description": "iLQR iterations per warm re-solve (the first solve uses controller.max_iterations)"},
+      "delay_steps": {"type": "integer", "minimum": 0,
+        "description": "whole runs: a re-solve decided at step n starts from the state predicted at n + delay_steps and takes effect there"}}},
   "Disturbance": {"type": "object", "additionalProperties": false, "properties": {
     "enabled": {"type": "boolean"}, "period_steps": {"type": "integer", "minimum": 1},
     "magnitude": {"type": "number", "minimum": 0}, "seed": {"type": "integer", "minimum": 0}}},
@@ -90,7 +100,12 @@ constexpr const char* kSchemas = R"json({
       "u_max_seen": {"type": "number"}, "saturated_steps": {"type": "integer"}}},
     "solver": {"$ref": "#/components/schemas/SolverReport"},
     "gains": {"type": "object", "description": "lqr only", "properties": {"K": {"$ref": "#/components/schemas/Matrix"},
-      "P": {"$ref": "#/components/schemas/Matrix"}, "spectral_radius": {"type": "number"}}}}},
+      "P": {"$ref": "#/components/schemas/Matrix"}, "spectral_radius": {"type": "number"}}},
+    "mpc": {"type": "object", "description": "mpc only: the re-solves after the first plan (which `solver` reports)",
+      "required": ["replans", "iterations", "solve_ms"], "properties": {
+      "replans": {"type": "integer", "minimum": 0}, "iterations": {"type": "integer", "minimum": 0},
+      "solve_ms": {"type": "object", "required": ["p50", "p99", "max"], "description": "wall time per re-solve",
+        "properties": {"p50": {"type": "number"}, "p99": {"type": "number"}, "max": {"type": "number"}}}}}}},
   "LinearizeRequest": {"type": "object", "additionalProperties": false, "properties": {
     "model": {"$ref": "#/components/schemas/Model"}, "z": {"$ref": "#/components/schemas/Vec6"},
     "u": {"$ref": "#/components/schemas/Vec2"}}},
@@ -152,6 +167,7 @@ void fill_from_code(nlohmann::json& s) {
   prop("Spec", "scenario")["enum"] = scenario_names;
   prop("Spec", "on_end")["enum"] = names<OnEnd>();
   prop("Spec", "horizon")["maximum"] = kMaxHorizon;
+  for (const char* key : {"horizon", "replan_every", "delay_steps"}) prop("MpcSettings", key)["maximum"] = kMaxHorizon;
   prop("SolverReport", "status")["enum"] = names<SolveStatus>();
   prop("LqrSolution", "status")["enum"] = names<SolveStatus>();
   prop("SessionCommand", "action")["enum"] = names<SessionAction>();
