@@ -54,7 +54,7 @@ void expect_spec_is(const nlohmann::json& j, const Spec& s, const std::string& n
   EXPECT_EQ(j["reference"]["period_steps"], s.reference.period_steps);
   EXPECT_EQ(j["reference"]["theta"], s.reference.theta);
   const nlohmann::json& c = j["controller"];
-  const char* controllers[] = {"lqr", "tvlqr", "ilqr"};
+  const char* controllers[] = {"lqr", "tvlqr", "ilqr", "mpc"};
   EXPECT_EQ(c["type"], controllers[static_cast<int>(s.controller.type)]);
   EXPECT_EQ(c["Q"], vec(s.controller.Q));
   EXPECT_EQ(c["R"], vec(s.controller.R));
@@ -70,6 +70,11 @@ void expect_spec_is(const nlohmann::json& j, const Spec& s, const std::string& n
   EXPECT_EQ(c["max_iterations"], s.controller.max_iterations);
   EXPECT_EQ(c["tolerance"], s.controller.tolerance);
   EXPECT_EQ(c["initial_controls"], s.controller.initial_controls == InitialControls::hover ? "hover" : "zeros");
+  EXPECT_EQ(c["mpc"]["horizon"], s.controller.mpc.horizon);
+  EXPECT_EQ(c["mpc"]["replan_every"], s.controller.mpc.replan_every);
+  EXPECT_EQ(c["mpc"]["max_iterations"], s.controller.mpc.max_iterations);
+  EXPECT_EQ(c["mpc"]["delay_steps"], s.controller.mpc.delay_steps);
+  EXPECT_EQ(c["mpc"].size(), 4u);
   EXPECT_EQ(j["disturbance"]["enabled"], s.disturbance.enabled);
   EXPECT_EQ(j["disturbance"]["period_steps"], s.disturbance.period_steps);
   EXPECT_EQ(j["disturbance"]["magnitude"], s.disturbance.magnitude);

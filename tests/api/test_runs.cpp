@@ -67,6 +67,33 @@ TEST_F(ServerTest, FlipRunsIlqrWithALog) {
   EXPECT_NEAR(r["z"].back()[4].get<double>(), 2 * M_PI, 0.2);  // it flipped
 }
 
+// Controller mpc: the first window's solver report, and the re-solves' stats. The circle's
+// defaults re-plan a 100-step window every step: 999 re-solves of one iteration each.
+TEST_F(ServerTest, CircleRunsMpcWithReSolveStats) {
+  const json r = run_ok(cli_, {{"scenario", "circle"}, {"controller", {{"type", "mpc"}}}});
+  expect_shape(r, 1000);
+  EXPECT_EQ(r["spec"]["controller"]["type"], "mpc");
+  EXPECT_EQ(r["spec"]["controller"]["mpc"],
+            json({{"horizon", 100}, {"replan_every", 1}, {"max_iterations", 1}, {"delay_steps", 0}}));
+  EXPECT_EQ(r["solver"]["status"], "converged");
+  ASSERT_TRUE(r.contains("mpc"));
+  const json& m = r["mpc"];
+  EXPECT_EQ(m["replans"], 999);
+  EXPECT_EQ(m["iterations"], 999);
+  const json& ms = m["solve_ms"];
+  EXPECT_GT(ms["p50"].get<double>(), 0.0);
+  EXPECT_LE(ms["p50"].get<double>(), ms["p99"].get<double>());
+  EXPECT_LE(ms["p99"].get<double>(), ms["max"].get<double>());
+  EXPECT_LT(r["metrics"]["max_position_error"].get<double>(), 0.05);
+  EXPECT_FALSE(r.contains("gains"));
+  // Other controllers have no mpc object; a partial controller.mpc merges key by key.
+  EXPECT_FALSE(run_ok(cli_, {{"scenario", "circle"}})["mpc"].is_object());
+  const json d = run_ok(cli_, {{"scenario", "hover"}, {"horizon", 100},
+                               {"controller", {{"type", "mpc"}, {"mpc", {{"replan_every", 10}, {"delay_steps", 3}}}}}});
+  EXPECT_EQ(d["spec"]["controller"]["mpc"]["horizon"], 100);
+  EXPECT_EQ(d["mpc"]["replans"], 9);  // steps 10, …, 90
+}
+
 TEST_F(ServerTest, PartialSpecMergesOverTheScenario) {
   const json r = run_ok(cli_, {{"scenario", "hover"}, {"horizon", 50}, {"controller", {{"R", {2, 3}}, {"u_max", 4}}}});
   const json& c = r["spec"]["controller"];

@@ -75,7 +75,7 @@ const Case kCases[] = {
     {R"({"controller": {"gain": 1}})", "controller.gain"},
     {R"({"reference": {"radius": 1, "centre": [0, 0]}})", "reference.centre"},
     {R"({"disturbance": {"enabled": true, "size": 1}})", "disturbance.size"},
-    {R"({"controller": {"type": "mpc"}})", "controller.type"},
+    {R"({"controller": {"type": "pid"}})", "controller.type"},
     {R"({"reference": {"type": "spiral"}})", "reference.type"},
     {R"({"controller": {"initial_controls": "random"}})", "controller.initial_controls"},
     {R"({"on_end": "explode"})", "on_end"},
@@ -94,6 +94,20 @@ const Case kCases[] = {
     {R"({"scenario": "flip", "controller": {"tolerance": 0}})", "controller.tolerance"},
     {R"({"scenario": "flip", "controller": {"tolerance": -1e-6}})", "controller.tolerance"},
     {R"({"scenario": "flip", "horizon": 100000, "controller": {"max_iterations": 1000}})", "controller.max_iterations"},
+    // MPC settings and its work budget
+    {R"({"controller": {"mpc": {"horizon": -1}}})", "controller.mpc.horizon"},
+    {R"({"controller": {"mpc": {"replan_every": 0}}})", "controller.mpc.replan_every"},
+    {R"({"controller": {"mpc": {"replan_every": 1.5}}})", "controller.mpc.replan_every"},
+    {R"({"controller": {"mpc": {"max_iterations": 0}}})", "controller.mpc.max_iterations"},
+    {R"({"controller": {"mpc": {"max_iterations": 1001}}})", "controller.mpc.max_iterations"},
+    {R"({"controller": {"mpc": {"delay_steps": -1}}})", "controller.mpc.delay_steps"},
+    {R"({"controller": {"mpc": {"delay": 1}}})", "controller.mpc.delay"},
+    {R"({"controller": {"mpc": 100}})", "controller.mpc"},
+    {R"({"horizon": 100000, "controller": {"type": "mpc", "mpc": {"horizon": 100, "replan_every": 1}}})",
+     "controller.mpc.max_iterations"},
+    {R"({"scenario": "flip", "controller": {"type": "mpc", "mpc": {"replan_every": 1, "max_iterations": 10}}})",
+     "controller.mpc.max_iterations"},
+    {R"({"scenario": "flip", "horizon": 100000, "controller": {"type": "mpc"}})", "controller.max_iterations"},
     // pushes
     {R"({"disturbance": {"period_steps": 0}})", "disturbance.period_steps"},
     {R"({"disturbance": {"magnitude": -1}})", "disturbance.magnitude"},
@@ -120,6 +134,14 @@ TEST_F(ServerTest, BudgetMessageSaysWhatToLower) {
   EXPECT_NE(message.find("budget"), std::string::npos) << message;
 }
 
+TEST_F(ServerTest, MpcBudgetMessageCountsTheReSolves) {
+  const auto res = cli_.Post("/api/runs", R"({"scenario": "flip", "controller": {"type": "mpc", "mpc": {"replan_every": 1, "max_iterations": 10}}})",
+                             "application/json");
+  const std::string message = body_json(res)["error"]["message"];
+  EXPECT_NE(message.find("budget"), std::string::npos) << message;
+  EXPECT_NE(message.find("replan_every"), std::string::npos) << message;
+}
+
 TEST_F(ServerTest, ValidRangeEdgesAreAccepted) {
   const char* bodies[] = {
       R"({"horizon": 1})",
@@ -129,6 +151,8 @@ TEST_F(ServerTest, ValidRangeEdgesAreAccepted) {
       R"({"horizon": 5.0})",
       R"({"controller": {"u_min": null, "u_max": [null, 10]}})",
       R"({"scenario": "flip", "horizon": 1000, "controller": {"max_iterations": 1}})",
+      R"({"scenario": "flip", "controller": {"type": "mpc", "mpc": {"horizon": 0, "replan_every": 1, "max_iterations": 3}}})",
+      R"({"horizon": 100000, "controller": {"type": "mpc", "mpc": {"horizon": 100, "replan_every": 20, "max_iterations": 1}}})",
   };
   for (const char* body : bodies) {
     const auto res = cli_.Post("/api/runs", body, "application/json");

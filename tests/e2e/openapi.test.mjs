@@ -87,6 +87,7 @@ describe('OpenAPI document against real responses', () => {
     await call('GET', '/api/openapi.json');
     await call('POST', '/api/runs', { body: { horizon: 20 } });
     await call('POST', '/api/runs', { body: { scenario: 'flip', horizon: 30, controller: { max_iterations: 2 } } });
+    await call('POST', '/api/runs', { body: { scenario: 'circle', horizon: 30, controller: { type: 'mpc', mpc: { horizon: 10 } } } });
     await call('POST', '/api/runs?format=csv', { body: { horizon: 5 } });
     await call('POST', '/api/runs', { body: { horizon: -1 } });
     await call('POST', '/api/runs', { raw: '{', headers: { 'Content-Type': 'application/json' } });
@@ -141,6 +142,8 @@ describe('OpenAPI document against real responses', () => {
     await agree('POST', `${path}/commands`, { action: 'push', impulse: [1, 2] });
     await agree('POST', '/api/runs', { horizon: 10, zz: 1 });
     await agree('POST', '/api/runs', { horizon: 0 });
+    await agree('POST', '/api/runs', { controller: { mpc: { replan_every: 0 } } });
+    await agree('POST', '/api/runs', { controller: { mpc: { delay: 1 } } });
     await agree('POST', '/api/linearize', { z: [0, 0, 0] });
     for (const id of ids) await call('DELETE', `/api/sessions/${id}`);
   });
