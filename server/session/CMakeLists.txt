@@ -1,5 +1,6 @@
 add_library(quadlab_session STATIC
   flight_plan.cpp
+  live_mpc.cpp
   session.cpp
   session_events.cpp
   session_manager.cpp

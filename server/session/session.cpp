@@ -165,7 +165,8 @@ SessionClock::time_point Session::next_wake(SessionClock::time_point now) const 
 // law after it (law_at); then any commanded impulse.
 void Session::step_once() {
   take_due_plan();
-  const FlightPlan& fp = *plan_;
+  const std::shared_ptr<const FlightPlan> flying = plan_;  // plan_ may change below (take_due_plan)
+  const FlightPlan& fp = *flying;
   const Spec& spec = *fp.spec;
 
   StepRecord r;
@@ -187,6 +188,8 @@ void Session::step_once() {
   update_tracking(r, fp);
   ++n_;
   ++window_steps_;
+  take_due_plan();  // a plan solved for this step flies from it, before a newer one can replace it
+  if (spec_->controller.type == ControllerType::mpc) solve_cv_.notify_one();  // the next window may be due
 
   if (!in_state_range(z_)) {
     // Keep the last sane frame on screen and say why the vehicle stopped.
@@ -222,6 +225,7 @@ void Session::restart() {
   pushes_ = Pushes(initial_plan_->spec->disturbance);
   pushes_spec_ = initial_plan_->spec->disturbance;
   pending_.reset();
+  mpc_next_ = 0;
   tracking_ = Tracking::on_plan;
   tracking_error_ = 0.0;
   install(initial_plan_);

@@ -5,7 +5,8 @@
 // Two threads per session:
 //   sim thread      advances the clock by dt per step (scaled by speed), applies commands, and
 //                   logs every step into a bounded ring that the streams read;
-//   re-planner      solves make_plan whenever the spec changes. The old plan flies meanwhile, so
+//   re-planner      solves make_plan whenever the spec changes, and for `mpc` re-solves the
+//                   receding window continuously (LiveMpc). The old plan flies meanwhile, so
 //                   a solve starts from the state predicted at the step where it will take effect
 //                   (now plus the measured solve latency); a plan that arrives early waits for
 //                   that step, one that arrives late is re-aligned to the vehicle (realign).
@@ -114,6 +115,7 @@ class Session {
   void hand_over(std::shared_ptr<const FlightPlan> plan);
   void take_due_plan();
   int lead_steps() const;
+  bool mpc_due() const;
   void predict_start(int lead, Vec6& z, int& n) const;
   void update_tracking(const StepRecord& r, const FlightPlan& fp);
   void request_solve(bool from_start);
@@ -178,6 +180,7 @@ class Session {
   std::optional<SolveSummary> last_solve_;
   double latency_s_ = 0.0;      // wall seconds a re-solve takes, decaying maximum of the measured
   bool caught_up_ = true;       // false after a late plan: one catch-up re-solve is asked for
+  int mpc_next_ = 0;            // mpc: the step the next window is due for
   SolveCounters solves_;
 
   // Events.

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "live_limits.hpp"
+#include "live_mpc.hpp"
 #include "session.hpp"
 
 namespace quadlab::server {
@@ -49,12 +50,13 @@ void Session::request_solve(bool from_start) {
   solve_cv_.notify_one();
 }
 
-// Steps between asking for a solve and flying its plan: the measured latency with a margin, in
-// steps at the current speed, and one more for the step in progress.
+// Steps between asking for a solve and flying its plan. A solve started between two steps and
+// taking `latency` sees at most 1 + floor(latency / step time) steps fire before it is done; the
+// latency is the measured one with a margin.
 int Session::lead_steps() const {
   constexpr double kMargin = 1.25;
   const double steps = latency_s_ * kMargin * speed_ / spec_->model.dt;
-  return 1 + static_cast<int>(std::ceil(std::min(steps, 1e6)));
+  return 1 + static_cast<int>(std::floor(std::min(steps, 1e6)));
 }
 
 // Where the vehicle will be `lead` steps from now: the flying plan, then the pending one from its
@@ -73,11 +75,22 @@ void Session::predict_start(int lead, Vec6& z, int& n) const {
   n += lead;
 }
 
+// A live `mpc` session re-plans on its own: the next window is due `replan_every` steps after the
+// last one started (counting the lead), once the newest spec's plan flies and no window waits for
+// its step (a newer one would replace it before it flew).
+bool Session::mpc_due() const {
+  const Spec& spec = *spec_;
+  return spec.controller.type == ControllerType::mpc && !diverged_ && n_ < spec.horizon &&
+         !pending_ && plan_->spec_revision == spec_revision_ && n_ + lead_steps() >= mpc_next_;
+}
+
 void Session::replan_loop() {
+  LiveMpc mpc;
   std::unique_lock lock(mutex_);
   while (true) {
-    solve_cv_.wait(lock, [&] { return stopping_ || solve_pending_; });
+    solve_cv_.wait(lock, [&] { return stopping_ || solve_pending_ || mpc_due(); });
     if (stopping_) return;
+    const bool continuous = !solve_pending_;  // an MPC re-plan nobody asked for: no iteration notes
     solve_pending_ = false;
     const bool from_start = solve_from_start_;
     const std::uint64_t request = request_id_.load();
@@ -88,6 +101,8 @@ void Session::replan_loop() {
     Vec6 z = spec->initial_state;
     int n = 0;
     if (!from_start) predict_start(lead_steps(), z, n);
+    const bool receding = spec->controller.type == ControllerType::mpc && !from_start;
+    if (receding) mpc_next_ = n + spec->controller.mpc.replan_every;
     // Warm start: what the plan flying at step n would still do from there on.
     const FlightPlan& source_fp = from_start ? *initial_plan_ : (pending_ && n >= pending_->plan.start_step ? *pending_ : *plan_);
     const Plan& source = source_fp.plan;
@@ -100,8 +115,9 @@ void Session::replan_loop() {
     const auto asked = SessionClock::now();
     lock.unlock();
 
-    const IterationCallback callback = [this, request, revision](const IterationInfo& info) {
+    const IterationCallback callback = [this, request, revision, continuous](const IterationInfo& info) {
       if (stop_requested_.load() || request_id_.load() != request) return false;
+      if (continuous) return true;
       std::lock_guard guard(mutex_);
       note_solver(revision, info);
       return true;
@@ -109,7 +125,10 @@ void Session::replan_loop() {
     std::shared_ptr<FlightPlan> result;
     std::string failure;
     try {
-      result = plan_flight(spec, revision, spec_revision, z, n, callback, warm);
+      if (receding)
+        result = mpc.solve(spec, epoch, revision, spec_revision, z, n, callback);
+      else
+        result = plan_flight(spec, revision, spec_revision, z, n, callback, warm);
     } catch (const std::exception& e) {
       failure = e.what();
     }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <set>
 #include <thread>
 
 #include "quadlab/enum_names.hpp"
@@ -153,6 +154,79 @@ TEST(SessionReplan, PastTheHorizonTheSessionIsHoldingAndAPushTakesItOffPlan) {
   const auto v = session->view();
   EXPECT_EQ(v.status.tracking, Tracking::off_plan) << "error " << v.status.tracking_error;
   EXPECT_GT(v.status.tracking_error, 0.5);
+}
+
+}  // namespace
+}  // namespace quadlab::test
+
+namespace quadlab::test {
+namespace {
+
+Spec mpc_spec(const char* scenario) {
+  Spec spec = *scenario_spec(scenario);
+  spec.controller.type = ControllerType::mpc;
+  return spec;
+}
+
+// The receding window moves with the vehicle: every step a new window starts one step ahead of
+// it, from the state predicted there, and a push bends the next one.
+TEST(SessionMpc, EveryStepAWindowStartsAheadOfTheVehicleAndAPushBendsIt) {
+  const Spec spec = mpc_spec("hover");
+  ASSERT_EQ(spec.controller.mpc.replan_every, 1);
+  auto session = start_session(spec);
+  StreamCursor cursor = pause_and_follow(*session);
+  send(*session, SessionAction::reset);
+  read_batch(*session, cursor);
+  const auto before = session->view().solves.completed;
+  std::vector<int> starts;
+  for (int i = 0; i < 20; ++i) {
+    send(*session, SessionAction::step);
+    // The re-planner answers within a moment; take what the stream has.
+    const auto deadline = SessionClock::now() + std::chrono::seconds(2);
+    while (session->view().solves.completed < before + i + 1 && SessionClock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    StreamBatch b = read_batch(*session, cursor);
+    if (b.plan) starts.push_back(b.plan->plan.start_step);
+  }
+  ASSERT_GE(starts.size(), 15u) << "MPC should re-plan at (nearly) every step";
+  for (std::size_t i = 1; i < starts.size(); ++i) EXPECT_GT(starts[i], starts[i - 1]);
+  const int n = session->view().status.step;
+  EXPECT_GE(starts.back(), n - 1);  // never behind the vehicle by more than the step in progress
+
+  // A push of 1 m/s in x: the next window starts from a state moving at ≈ 1 m/s.
+  send(*session, SessionAction::push, server::Vec3(1.0, 0.0, 0.0));
+  send(*session, SessionAction::step);
+  std::shared_ptr<const server::FlightPlan> bent;
+  const auto deadline = SessionClock::now() + std::chrono::seconds(2);
+  while (!bent && SessionClock::now() < deadline) {
+    send(*session, SessionAction::step);
+    StreamBatch b = read_batch(*session, cursor);
+    if (b.plan && b.plan->plan.start_step > n + 1) bent = b.plan;
+  }
+  ASSERT_TRUE(bent) << "no window after the push";
+  EXPECT_GT(bent->plan.z.front()[kVx], 0.8) << "the window did not start from the pushed state";
+  // And it plans back: the window ends far nearer the origin than a coast at that speed would.
+  const double window_s = static_cast<double>(bent->plan.u.size()) * spec.model.dt;
+  const double coast = bent->plan.z.front()[kX] + bent->plan.z.front()[kVx] * window_s;
+  EXPECT_LT(std::abs(bent->plan.z.back()[kX]), 0.25 * coast) << "coasting would reach x = " << coast;
+}
+
+// In real time at 100 steps/s a live MPC session re-plans about every step, and each window flies.
+TEST(SessionMpc, InRealTimeTheWindowIsReSolvedAndFlownAboutEveryStep) {
+  auto session = start_session(mpc_spec("circle"));
+  StreamCursor cursor = session->open_cursor(std::nullopt);
+  std::set<int> flown;  // start steps of the plans the stream announced as flying
+  const auto before = session->view();
+  const auto until = SessionClock::now() + std::chrono::seconds(1);
+  while (SessionClock::now() < until) {
+    StreamBatch b = read_batch(*session, cursor);
+    if (b.plan) flown.insert(b.plan->plan.start_step);
+  }
+  const auto after = session->view();
+  const auto steps = after.status.step - before.status.step;
+  EXPECT_GE(steps, 50);
+  EXPECT_GE(static_cast<double>(flown.size()), 0.8 * steps) << flown.size() << " windows flown in " << steps << " steps";
+  EXPECT_EQ(after.status.tracking, Tracking::on_plan) << after.status.tracking_error;
 }
 
 }  // namespace
