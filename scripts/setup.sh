@@ -8,7 +8,8 @@ packages=(build-essential cmake pkg-config libeigen3-dev nlohmann-json3-dev libc
           libcpp-httplib-dev libssl-dev zlib1g-dev libbrotli-dev libgtest-dev libgmock-dev
           libbenchmark-dev chromium
           clang-14 libclang-rt-14-dev  # the ASan/UBSan build and the libFuzzer targets (scripts/fuzz.sh)
-          nginx python3)               # the reverse-proxy test (tests/proxy; its service is not used), the soak
+          nginx python3                # the reverse-proxy test (tests/proxy; its service is not used), the soak
+          slurm-wlm munge)             # the one-node Slurm test of sweeps (tests/slurm; no service is enabled)
 command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
 
 missing=()
