@@ -1,5 +1,6 @@
 # The server: layers that are CMake targets, each depending only on the ones below it.
 #   session  live sessions: clock, commands, re-planner, event rings (core and threads only)
+#   sweep    Monte-Carlo sweeps on a thread pool (core and threads only)
 #   codec    JSON ↔ core and session types, validation, the error shape (nlohmann)
 #   http     the httplib app: connections, routes, SSE, static files, OpenAPI
 #   cli      the `quadlab` commands; main.cpp parses their options
@@ -14,6 +15,7 @@ pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(Threads REQUIRED)
 
 add_subdirectory(session)
+add_subdirectory(sweep)
 add_subdirectory(codec)
 add_subdirectory(http)
 add_subdirectory(cli)

@@ -1,4 +1,4 @@
-// quadlab: run a scenario, print the scenarios, or serve the HTTP API and the web app.
+// quadlab: run a scenario or a sweep, print the scenarios, or serve the HTTP API and the web app.
 // Parsing only; the commands live in cli.cpp and serve.cpp.
 #include <iostream>
 
@@ -25,6 +25,13 @@ int main(int argc, char** argv) {
 
   app.add_subcommand("scenarios", "Print every scenario's default spec (as GET /api/scenarios)");
 
+  SweepOptions sweep;
+  CLI::App* sweep_cmd = app.add_subcommand("sweep", "Run a Monte-Carlo sweep (FILE), or merge shards' rows (merge FILES...)");
+  sweep_cmd->add_option("args", sweep.args, "FILE, or: merge FILES...")->required();
+  sweep_cmd->add_option("--jobs,-j", sweep.jobs, "Threads (0: the cores)")->capture_default_str()->check(CLI::Range(0, 1024));
+  sweep_cmd->add_option("--shard", sweep.shard, "Run shard i of n (i/n, 0-based) of the runs");
+  sweep_cmd->add_option("--out", sweep.out, "Write the rows here: JSON lines, or CSV if it ends in .csv");
+
   ServeOptions serve;
   CLI::App* serve_cmd = app.add_subcommand("serve", "Serve the HTTP API and the web app");
   serve_cmd->add_option("--host", serve.host, "Address to bind (loopback unless told)")->capture_default_str();
@@ -44,5 +51,9 @@ int main(int argc, char** argv) {
     return run_command(run, std::cout, std::cerr);
   }
   if (*serve_cmd) return serve_command(serve);
+  if (*sweep_cmd) {
+    sweep.progress_terminal = stderr_is_terminal();
+    return sweep_command(sweep, std::cout, std::cerr);
+  }
   return scenarios_command(std::cout);
 }

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "api_error.hpp"
+#include "cli_io.hpp"
 #include "json_parse.hpp"
 #include "quadlab/run.hpp"
 #include "quadlab/scenarios.hpp"
@@ -18,39 +19,43 @@ using nlohmann::json;
 namespace {
 
 // At most kMaxDocumentBytes, like a request body: /dev/zero or a log file is not read whole.
-std::string read_bounded(std::istream& in, const std::string& path) {
+std::string read_bounded(std::istream& in, const std::string& path, const std::string& option) {
   std::string text(kMaxDocumentBytes + 1, '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw ApiError(400, ErrorCode::bad_input, "cannot read " + path, "--spec");
+  if (in.bad()) throw ApiError(400, ErrorCode::bad_input, "cannot read " + path, option);
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > kMaxDocumentBytes)
-    throw ApiError(400, ErrorCode::bad_input, path + " is over " + std::to_string(kMaxDocumentBytes) + " bytes", "--spec");
+    throw ApiError(400, ErrorCode::bad_input, path + " is over " + std::to_string(kMaxDocumentBytes) + " bytes", option);
   return text;
 }
 
-json read_spec_file(const std::string& path) {
+}  // namespace
+
+json read_json_file(const std::string& path, const std::string& option) {
   if (path.empty()) return json::object();
   std::ifstream file;
   if (path != "-") {
     std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw ApiError(400, ErrorCode::bad_input, path + " is a directory", "--spec");
+    if (std::filesystem::is_directory(path, ec)) throw ApiError(400, ErrorCode::bad_input, path + " is a directory", option);
     file.open(path, std::ios::binary);
-    if (!file) throw ApiError(400, ErrorCode::bad_input, "cannot read " + path, "--spec");
+    if (!file) throw ApiError(400, ErrorCode::bad_input, "cannot read " + path, option);
   }
-  const std::string text = read_bounded(path == "-" ? std::cin : file, path);
+  const std::string text = read_bounded(path == "-" ? std::cin : file, path, option);
   try {
     return parse_json(text);
   } catch (const ApiError& e) {
     if (e.code != ErrorCode::bad_json) throw;
-    throw ApiError(400, ErrorCode::bad_json, e.what(), "--spec");
+    throw ApiError(400, ErrorCode::bad_json, e.what(), option);
   }
 }
+
+namespace {
 
 // Scenario defaults, then the spec file, then the flags: each merge is validated.
 Spec resolve(const RunOptions& o) {
   const auto base = scenario_spec(o.scenario);
   if (!base) return spec_from_json({{"scenario", o.scenario}});  // throws, naming "scenario"
-  Spec spec = merge_spec(*base, read_spec_file(o.spec_path));
+  Spec spec = merge_spec(*base, read_json_file(o.spec_path));
   json flags = json::object();
   if (o.disturbance) flags["disturbance"]["enabled"] = true;
   if (o.seed) flags["disturbance"]["seed"] = *o.seed;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace quadlab::server {
 
@@ -24,6 +25,19 @@ int run_command(const RunOptions& options, std::ostream& out, std::ostream& err)
 
 // quadlab scenarios: the same JSON as GET /api/scenarios.
 int scenarios_command(std::ostream& out);
+
+struct SweepOptions {
+  std::vector<std::string> args;  // {FILE} or {"merge", FILES...}
+  int jobs = 0;                   // threads; 0: the cores
+  std::string shard;              // "i/n": runs [⌊iK/n⌋, ⌊(i+1)K/n⌋) of the K runs; empty: all
+  std::string out;                // rows file: JSON lines, or CSV when it ends in .csv; empty: none
+  bool progress_terminal = false; // a redrawn bar (stderr is a terminal) or plain lines
+};
+
+// quadlab sweep: the aggregates JSON on out, progress on err. quadlab sweep merge FILES...: the
+// aggregates of the rows in FILES (JSON lines), exactly as one run over all of them prints.
+int sweep_command(const SweepOptions& options, std::ostream& out, std::ostream& err);
+bool stderr_is_terminal();
 
 struct ServeOptions {
   std::string host = "127.0.0.1";

@@ -1,7 +1,7 @@
 # Fails when a server layer includes a layer above it (README, "Code"):
-#   session ← codec ← http ← cli, and only http/httplib_include.hpp includes httplib.h.
+#   session ← sweep ← codec ← http ← cli, and only http/httplib_include.hpp includes httplib.h.
 # Run as: cmake -DSERVER=<repo>/server -P check_layers.cmake
-set(layers session codec http cli)
+set(layers session sweep codec http cli)
 set(failures "")
 
 # The header names of each layer (headers are included by name, without a folder).
@@ -34,6 +34,7 @@ foreach(layer IN LISTS layers)
 endforeach()
 
 forbid(session "nlohmann/[^>\"]*|httplib\\.h|CLI/[^>\"]*" "the session layer is core and threads only")
+forbid(sweep "nlohmann/[^>\"]*|httplib\\.h|CLI/[^>\"]*" "the sweep layer is core and threads only")
 forbid(codec "httplib\\.h|CLI/[^>\"]*" "the codec layer knows no HTTP")
 file(GLOB http_sources ${SERVER}/http/*.hpp ${SERVER}/http/*.cpp)
 foreach(source IN LISTS http_sources)
@@ -48,7 +49,7 @@ endforeach()
 
 # The top level holds main.cpp, CMakeLists.txt and the layers' folders only.
 file(GLOB top RELATIVE ${SERVER} ${SERVER}/*)
-list(REMOVE_ITEM top main.cpp CMakeLists.txt session codec http cli)
+list(REMOVE_ITEM top main.cpp CMakeLists.txt session sweep codec http cli)
 if(top)
   list(APPEND failures "server/ has files outside the layers: ${top}")
 endif()
@@ -57,4 +58,4 @@ if(failures)
   list(JOIN failures "\n  " report)
   message(FATAL_ERROR "layering violations:\n  ${report}")
 endif()
-message(STATUS "server layers: session ← codec ← http ← cli, no include upward")
+message(STATUS "server layers: session ← sweep ← codec ← http ← cli, no include upward")

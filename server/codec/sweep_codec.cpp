@@ -1,0 +1,279 @@
+// Sweeps as JSON. A grid value is applied by writing it into the base spec's JSON at its path and
+// merging that over the base with merge_spec, so every value passes the same validation as a spec
+// sent to POST /api/runs, and its errors are re-named under grid["path"][i].
+#include "sweep_codec.hpp"
+
+#include <cctype>
+#include <set>
+
+#include "json_fields.hpp"
+#include "number_format.hpp"
+#include "spec_codec.hpp"
+
+namespace quadlab::server {
+
+using nlohmann::json;
+namespace f = fields;
+
+namespace {
+
+std::string axis_field(const std::string& path) { return "grid[\"" + path + "\"]"; }
+
+// One step of a path: a key ("controller") or an index ([0]).
+struct PathStep {
+  std::string key;  // empty for an index
+  std::size_t index = 0;
+};
+
+// ident ('.' ident | '[' digits ']')*, ident = [A-Za-z_][A-Za-z0-9_]*.
+std::vector<PathStep> parse_path(const std::string& path) {
+  const std::string field = axis_field(path);
+  std::vector<PathStep> steps;
+  std::size_t i = 0;
+  const auto ident = [&] {
+    const std::size_t start = i;
+    while (i < path.size() && (std::isalnum(static_cast<unsigned char>(path[i])) || path[i] == '_')) ++i;
+    if (i == start || std::isdigit(static_cast<unsigned char>(path[start])))
+      throw invalid_field(field, "is not a spec path (like controller.Q[0] or model.mass)");
+    steps.push_back({path.substr(start, i - start), 0});
+  };
+  ident();
+  while (i < path.size()) {
+    if (path[i] == '.') {
+      ++i;
+      ident();
+    } else if (path[i] == '[') {
+      const std::size_t start = ++i;
+      while (i < path.size() && std::isdigit(static_cast<unsigned char>(path[i]))) ++i;
+      if (i == start || i - start > 6 || i >= path.size() || path[i] != ']')
+        throw invalid_field(field, "is not a spec path (like controller.Q[0] or model.mass)");
+      steps.push_back({{}, std::stoul(path.substr(start, i - start))});
+      ++i;
+    } else {
+      throw invalid_field(field, "is not a spec path (like controller.Q[0] or model.mass)");
+    }
+  }
+  return steps;
+}
+
+// The value at `steps` inside a complete spec's JSON; 422 on the axis when there is none.
+json& locate(json& spec, const std::vector<PathStep>& steps, const std::string& path) {
+  json* at = &spec;
+  for (const PathStep& s : steps) {
+    if (!s.key.empty()) {
+      if (!at->is_object() || !at->contains(s.key)) throw invalid_field(axis_field(path), "is not a field of the spec");
+      at = &(*at)[s.key];
+    } else {
+      if (!at->is_array() || s.index >= at->size())
+        throw invalid_field(axis_field(path), "indexes past the end of an array of the spec (or into a non-array)");
+      at = &(*at)[s.index];
+    }
+  }
+  return *at;
+}
+
+std::string prefixed(const std::string& prefix, const std::string& field) {
+  return field.empty() ? prefix : prefix + "." + field;
+}
+
+std::vector<std::uint64_t> parse_seeds(const json& v) {
+  std::vector<std::uint64_t> seeds;
+  if (v.is_array()) {
+    if (v.empty()) throw invalid_field("seeds", "must list at least one seed");
+    if (v.size() > static_cast<std::size_t>(kMaxSweepSeeds))
+      throw invalid_field("seeds", "may list at most " + std::to_string(kMaxSweepSeeds) + " seeds");
+    std::set<std::uint64_t> seen;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::uint64_t s = f::unsigned_integer(v[i], f::element("seeds", i));
+      if (!seen.insert(s).second) throw invalid_field(f::element("seeds", i), "repeats seed " + std::to_string(s));
+      seeds.push_back(s);
+    }
+    return seeds;
+  }
+  const int n = f::integer(v, "seeds");
+  if (n < 1 || n > kMaxSweepSeeds)
+    throw invalid_field("seeds", "must be a count from 1 to " + std::to_string(kMaxSweepSeeds) + " or a list of seeds");
+  for (int s = 1; s <= n; ++s) seeds.push_back(static_cast<std::uint64_t>(s));
+  return seeds;
+}
+
+double positive(const json& v, const std::string& path) {
+  const double x = f::number(v, path);
+  if (!(x > 0)) throw invalid_field(path, "must be positive");
+  return x;
+}
+
+json summary_to_json(const Summary& s) { return {{"mean", s.mean}, {"p50", s.p50}, {"p95", s.p95}, {"max", s.max}}; }
+
+double metric_from_json(const json& v, const std::string& path) {
+  return v.is_null() ? INFINITY : f::number(v, path);
+}
+
+}  // namespace
+
+SweepRequest parse_sweep(const json& doc) {
+  f::expect_object(doc, "", {"base", "grid", "seeds", "success_tolerance", "lost_distance"});
+  if (!doc.contains("base")) throw invalid_field("base", "is required");
+  if (!doc.contains("seeds")) throw invalid_field("seeds", "is required");
+  SweepRequest req;
+  Spec base;
+  try {
+    base = spec_from_json(doc["base"]);
+  } catch (const ApiError& e) {
+    throw ApiError(e.status, e.code, e.what(), prefixed("base", e.field));
+  }
+  req.sweep.seeds = parse_seeds(doc["seeds"]);
+  if (doc.contains("success_tolerance"))
+    req.sweep.settings.success_tolerance = positive(doc["success_tolerance"], "success_tolerance");
+  if (doc.contains("lost_distance")) req.sweep.settings.lost_distance = positive(doc["lost_distance"], "lost_distance");
+
+  // Axes: paths and sizes first (so an oversized grid is refused before any value is checked),
+  // then each value alone over the base.
+  const json base_json = spec_to_json(base);
+  std::vector<std::vector<PathStep>> steps;
+  long long cells = 1;
+  if (doc.contains("grid")) {
+    const json& grid = doc["grid"];
+    if (!grid.is_object()) throw invalid_field("grid", "must be an object of spec path → list of values");
+    for (const auto& [path, values] : grid.items()) {  // nlohmann objects iterate in key order
+      const std::string field = axis_field(path);
+      if (path == "scenario" || path == "disturbance.seed")
+        throw invalid_field(field, path == "scenario" ? "cannot vary: sweep one scenario, via base"
+                                                      : "cannot vary: the seeds are the sweep's \"seeds\"");
+      std::vector<PathStep> s = parse_path(path);
+      json probe = base_json;
+      locate(probe, s, path);
+      if (!values.is_array() || values.empty()) throw invalid_field(field, "must be a non-empty list of values");
+      cells *= static_cast<long long>(values.size());
+      if (cells > kMaxSweepCells)
+        throw invalid_field("grid", "has more than " + std::to_string(kMaxSweepCells) + " cells (the product of the lists' lengths)");
+      req.axes.push_back({path, values.get<std::vector<json>>()});
+      steps.push_back(std::move(s));
+    }
+  }
+  for (std::size_t a = 0; a < req.axes.size(); ++a) {
+    const std::string field = axis_field(req.axes[a].path);
+    for (std::size_t i = 0; i < req.axes[a].values.size(); ++i) {
+      json patched = base_json;
+      locate(patched, steps[a], req.axes[a].path) = req.axes[a].values[i];
+      try {
+        merge_spec(base, patched);
+      } catch (const ApiError& e) {
+        throw invalid_field(f::element(field, i), (e.field.empty() ? "" : e.field + " ") + e.what());
+      }
+    }
+  }
+  if (cells * static_cast<long long>(req.sweep.seeds.size()) > kMaxSweepRuns)
+    throw invalid_field("seeds", "cells × seeds is over " + std::to_string(kMaxSweepRuns) + " runs");
+
+  // Cells: every combination, checked together (e.g. horizon × max_iterations).
+  long long steps_total = 0;
+  req.sweep.cells.reserve(static_cast<std::size_t>(cells));
+  for (int c = 0; c < cells; ++c) {
+    json patched = base_json;
+    int rest = c;
+    for (std::size_t a = req.axes.size(); a-- > 0;) {
+      const int n = static_cast<int>(req.axes[a].values.size());
+      locate(patched, steps[a], req.axes[a].path) = req.axes[a].values[rest % n];
+      rest /= n;
+    }
+    try {
+      req.sweep.cells.push_back(merge_spec(base, patched));
+    } catch (const ApiError& e) {
+      throw invalid_field("grid", "cell " + std::to_string(c) + " " + cell_values(req, c).dump() + ": " +
+                                      (e.field.empty() ? "" : e.field + " ") + e.what());
+    }
+    steps_total += static_cast<long long>(req.sweep.cells.back().horizon) * static_cast<long long>(req.sweep.seeds.size());
+    if (steps_total > kMaxSweepSteps)
+      throw invalid_field("seeds", "Σ horizon × seeds over the cells is over " + std::to_string(kMaxSweepSteps) + " steps");
+  }
+  return req;
+}
+
+json cell_values(const SweepRequest& req, int cell) {
+  json out = json::object();
+  int rest = cell;
+  for (std::size_t a = req.axes.size(); a-- > 0;) {
+    const int n = static_cast<int>(req.axes[a].values.size());
+    out[req.axes[a].path] = req.axes[a].values[rest % n];
+    rest /= n;
+  }
+  return out;
+}
+
+json row_to_json(const SweepRow& r) {
+  const auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+  return {{"cell", r.cell},
+          {"seed", r.seed},
+          {"cost", num(r.cost)},
+          {"max_position_error", num(r.max_position_error)},
+          {"rms_position_error", num(r.rms_position_error)},
+          {"max_abs_u", num(r.max_abs_u)},
+          {"saturated_steps", r.saturated_steps},
+          {"final_error", num(r.final_error)},
+          {"lost", r.lost},
+          {"success", r.success},
+          {"status", name_of(r.status)},
+          {"iterations", r.iterations}};
+}
+
+SweepRow row_from_json(const json& v, const std::string& path) {
+  f::expect_object(v, path, {"cell", "seed", "cost", "max_position_error", "rms_position_error", "max_abs_u",
+                             "saturated_steps", "final_error", "lost", "success", "status", "iterations"});
+  for (const char* key : {"cell", "seed", "cost", "max_position_error", "rms_position_error", "max_abs_u",
+                          "saturated_steps", "final_error", "lost", "success", "status", "iterations"})
+    if (!v.contains(key)) throw invalid_field(f::member(path, key), "is required");
+  SweepRow r;
+  r.cell = f::integer(v["cell"], f::member(path, "cell"));
+  if (r.cell < 0) throw invalid_field(f::member(path, "cell"), "must be non-negative");
+  r.seed = f::unsigned_integer(v["seed"], f::member(path, "seed"));
+  r.cost = metric_from_json(v["cost"], f::member(path, "cost"));
+  r.max_position_error = metric_from_json(v["max_position_error"], f::member(path, "max_position_error"));
+  r.rms_position_error = metric_from_json(v["rms_position_error"], f::member(path, "rms_position_error"));
+  r.max_abs_u = metric_from_json(v["max_abs_u"], f::member(path, "max_abs_u"));
+  r.saturated_steps = f::integer(v["saturated_steps"], f::member(path, "saturated_steps"));
+  r.final_error = metric_from_json(v["final_error"], f::member(path, "final_error"));
+  r.lost = f::boolean(v["lost"], f::member(path, "lost"));
+  r.success = f::boolean(v["success"], f::member(path, "success"));
+  r.status = f::enum_value<SolveStatus>(v["status"], f::member(path, "status"));
+  r.iterations = f::integer(v["iterations"], f::member(path, "iterations"));
+  return r;
+}
+
+std::string row_to_json_line(const SweepRow& r) { return row_to_json(r).dump(); }
+
+std::string rows_csv_header() {
+  return "cell,seed,cost,max_position_error,rms_position_error,max_abs_u,saturated_steps,final_error,lost,success,status,"
+         "iterations\n";
+}
+
+std::string row_to_csv(const SweepRow& r) {
+  std::string out = std::to_string(r.cell) + ',' + std::to_string(r.seed);
+  for (double x : {r.cost, r.max_position_error, r.rms_position_error, r.max_abs_u}) {
+    out += ',';
+    append_number(out, x);
+  }
+  out += ',' + std::to_string(r.saturated_steps) + ',';
+  append_number(out, r.final_error);
+  out += std::string(",") + (r.lost ? "true" : "false") + ',' + (r.success ? "true" : "false") + ',';
+  out += std::string(name_of(r.status)) + ',' + std::to_string(r.iterations) + '\n';
+  return out;
+}
+
+json aggregates_to_json(const std::vector<CellAggregate>& cells) {
+  json list = json::array();
+  long long runs = 0;
+  for (const CellAggregate& c : cells) {
+    json cell = {{"cell", c.cell}, {"runs", c.runs}, {"lost", c.lost}, {"successes", c.successes},
+                 {"success_rate", c.success_rate}};
+    for (int m = 0; m < kSweepMetrics; ++m) {
+      const auto metric = static_cast<SweepMetric>(m);
+      cell[std::string(name_of(metric))] = summary_to_json(c[metric]);
+    }
+    list.push_back(std::move(cell));
+    runs += c.runs;
+  }
+  return {{"runs", runs}, {"cells", list}};
+}
+
+}  // namespace quadlab::server
