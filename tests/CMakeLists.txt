@@ -23,6 +23,9 @@ if(QUADLAB_BUILD_SERVER)
   add_subdirectory(session)
   add_subdirectory(api)
   # Dependencies point one way (README, "Code"): no layer includes a layer above it.
+  # A one-node Slurm cluster runs a 4-shard sweep (scripts/slurm-sweep.sh); skipped without slurm.
+  add_test(NAME slurm_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_sweep.sh $<TARGET_FILE:quadlab>)
+  set_tests_properties(slurm_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
   add_test(NAME server_layers COMMAND ${CMAKE_COMMAND} -DSERVER=${PROJECT_SOURCE_DIR}/server
            -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
 endif()

@@ -15,13 +15,18 @@ done
 [ "$(id -u)" -eq 0 ] || skip "the one-node cluster runs its daemons as root"
 
 tmp="$(mktemp -d /tmp/quadlab-slurm.XXXXXX)"
-pids=()
 cleanup() {
+  local daemons=()
   for pidfile in "$tmp"/slurmd.pid "$tmp"/slurmctld.pid "$tmp"/munged.pid; do
-    [ -s "$pidfile" ] && kill "$(cat "$pidfile")" 2>/dev/null || true
+    [ -s "$pidfile" ] && daemons+=("$(cat "$pidfile")")
   done
-  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null || true; done
-  sleep 0.5
+  for pid in "${daemons[@]}"; do kill "$pid" 2>/dev/null || true; done
+  for _ in $(seq 50); do  # up to 5 s for them to go, so the next test finds the ports free
+    local alive=0
+    for pid in "${daemons[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
+    [ "$alive" = 0 ] && break
+    sleep 0.1
+  done
   rm -rf "$tmp"
 }
 trap cleanup EXIT
