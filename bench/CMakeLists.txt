@@ -8,3 +8,9 @@ add_executable(quadlab_bench
   bench_closed_loop.cpp
 )
 target_link_libraries(quadlab_bench PRIVATE quadlab::core benchmark::benchmark_main)
+
+# Sweeps run on the server's thread pool (server/sweep: core and threads only).
+if(TARGET quadlab_sweep)
+  target_sources(quadlab_bench PRIVATE bench_sweep.cpp)
+  target_link_libraries(quadlab_bench PRIVATE quadlab_sweep)
+endif()
