@@ -21,6 +21,7 @@ gtest_discover_tests(quadlab_alloc_tests DISCOVERY_TIMEOUT 60)
 
 if(QUADLAB_BUILD_SERVER)
   add_subdirectory(session)
+  add_subdirectory(sweep)
   add_subdirectory(api)
   # Dependencies point one way (README, "Code"): no layer includes a layer above it.
   # A one-node Slurm cluster runs a 4-shard sweep (scripts/slurm-sweep.sh); skipped without slurm.
