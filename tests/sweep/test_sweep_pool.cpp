@@ -59,7 +59,7 @@ TEST(SweepPool, RowsEqualTheSequentialLoopInRunOrderForAnyThreadCount) {
 }
 
 TEST(SweepPool, CancelStopsWithinARunAndDeliversAContiguousPrefix) {
-  const Sweep sw = sweep(1, 400, 20000);  // 400 runs of 20000 steps: seconds of work
+  const Sweep sw = sweep(1, 400, 20000);  // 400 runs of 20000 steps: ≈ 0.2 s on 2 threads, so a cancel after run 3 leaves most undone
   std::atomic<bool> cancel{false};
   SweepPoolOptions o;
   o.jobs = 2;
