@@ -64,6 +64,24 @@ TEST(Sweep, RowIsTheMetricsOfRunWithThatSeed) {
   EXPECT_NE(rows[0].cost, rows[1].cost);
 }
 
+TEST(Sweep, RowOfASaturatingRunIsTheMetricsOfRunToo) {
+  Sweep sw;
+  sw.cells = {pushed_hover(2.0)};
+  sw.cells[0].controller.u_min = Vec2::Constant(2.0);  // hover is 2.943 N a rotor: pushes hit both limits
+  sw.cells[0].controller.u_max = Vec2::Constant(3.5);
+  sw.seeds = {1, 2, 3};
+  for (const SweepRow& row : rows_of(sw, {0, sw.runs()})) {
+    Spec spec = sw.cells[0];
+    spec.disturbance.seed = row.seed;
+    const RunResult r = run(spec);
+    EXPECT_GT(row.saturated_steps, 0);
+    EXPECT_EQ(row.saturated_steps, r.metrics.saturated_steps);
+    EXPECT_EQ(row.cost, r.metrics.cost);
+    EXPECT_EQ(row.max_abs_u, std::max(std::abs(r.metrics.u_min_seen), std::abs(r.metrics.u_max_seen)));
+    EXPECT_EQ(row.rms_position_error, r.metrics.rms_position_error);
+  }
+}
+
 TEST(Sweep, SameSweepTwiceGivesIdenticalRows) {
   const Sweep sw = small_sweep();
   EXPECT_EQ(rows_of(sw, {0, sw.runs()}), rows_of(sw, {0, sw.runs()}));

@@ -78,26 +78,50 @@ inline double finite_or_inf(double x) { return std::isfinite(x) ? x : INFINITY; 
 
 // The row of a run whose plan is `plan` (make_plan(spec, spec.initial_state)), flown with the
 // pushes of `seed`. Equals the row of run(spec with disturbance.seed = seed): the plan does not
-// depend on the pushes, so a sweep plans each cell once and flies it for every seed.
+// depend on the pushes, so a sweep plans each cell once and flies it for every seed. The loop is
+// simulate() and evaluate() fused, with their operations in their order (so the doubles are the
+// same), keeping no trajectory: no allocation and one pass per run.
 inline SweepRow fly_row(const Spec& spec, const Plan& plan, int cell, std::uint64_t seed, const SweepSettings& settings) {
   DisturbanceSpec d = spec.disturbance;
   d.seed = seed;
   const PlanarQuadrotor model(spec.model);
-  const Trajectory tr = simulate(model, plan.policy, spec.initial_state, plan.problem.z_des, d);
-  const Metrics m = evaluate(tr, plan.problem);
+  const Problem& p = plan.problem;
+  const int N = plan.policy.size();
+  Pushes pushes(d);
+  constexpr double kAtLimit = 1e-9;  // as evaluate() counts a rotor at its limit
+  double J = 0.0, sum_sq = 0.0, max_e = 0.0, u_lo = INFINITY, u_hi = -INFINITY;
+  int saturated = 0;
+  bool in_range = true;
+  const auto track = [&](int n, const Vec6& z) {
+    const double e = std::hypot(z[kX] - p.z_des[n][kX], z[kY] - p.z_des[n][kY]);
+    max_e = std::max(max_e, e);
+    sum_sq += e * e;
+    in_range = in_range && in_state_range(z);
+  };
+  Vec6 z = spec.initial_state;
+  for (int i = 0; i < N; ++i) {
+    track(i, z);
+    const Vec6 z_i = z;
+    const Vec2 u = closed_loop_step(model, plan.policy, i, i, z, pushes);
+    J += p.stage_cost(i, z_i, u);
+    u_lo = std::min(u_lo, u.minCoeff());
+    u_hi = std::max(u_hi, u.maxCoeff());
+    saturated += (((u - p.u_min).array() <= kAtLimit).any() || ((p.u_max - u).array() <= kAtLimit).any()) ? 1 : 0;
+  }
+  track(N, z);
+  J = J + p.terminal_cost(z);
+  if (N == 0) u_lo = u_hi = 0.0;
+
   SweepRow row;
   row.cell = cell;
   row.seed = seed;
-  row.cost = detail::finite_or_inf(m.cost);
-  row.max_position_error = detail::finite_or_inf(m.max_position_error);
-  row.rms_position_error = detail::finite_or_inf(m.rms_position_error);
-  row.max_abs_u = detail::finite_or_inf(std::max(std::abs(m.u_min_seen), std::abs(m.u_max_seen)));
-  row.saturated_steps = m.saturated_steps;
-  const Vec6& zN = tr.z.back();
-  const Vec6& rN = tr.z_des.back();
-  row.final_error = detail::finite_or_inf(std::hypot(zN[kX] - rN[kX], zN[kY] - rN[kY]));
-  row.lost = !(row.max_position_error <= settings.lost_distance) ||
-             !std::all_of(tr.z.begin(), tr.z.end(), [](const Vec6& z) { return in_state_range(z); });
+  row.cost = detail::finite_or_inf(J);
+  row.max_position_error = detail::finite_or_inf(max_e);
+  row.rms_position_error = detail::finite_or_inf(std::sqrt(sum_sq / static_cast<double>(N + 1)));
+  row.max_abs_u = detail::finite_or_inf(std::max(std::abs(u_lo), std::abs(u_hi)));
+  row.saturated_steps = saturated;
+  row.final_error = detail::finite_or_inf(std::hypot(z[kX] - p.z_des[N][kX], z[kY] - p.z_des[N][kY]));
+  row.lost = !(row.max_position_error <= settings.lost_distance) || !in_range;
   row.success = !row.lost && row.final_error < settings.success_tolerance;
   row.status = plan.solver.status;
   row.iterations = plan.solver.iterations;
