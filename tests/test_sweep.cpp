@@ -64,6 +64,29 @@ TEST(Sweep, RowIsTheMetricsOfRunWithThatSeed) {
   EXPECT_NE(rows[0].cost, rows[1].cost);
 }
 
+// MPC re-plans in flight, so a sweep cannot plan its cell once: each row is the whole run (red
+// when an MPC cell went through the plan-once path: it flew one 100-step window and then the
+// fall-back LQR, so its cost differed from run()'s).
+TEST(Sweep, AnMpcRowIsTheWholeMpcRunWithThatSeed) {
+  Sweep sw;
+  sw.cells = {pushed_hover(1.0, 200)};
+  sw.cells[0].controller.type = ControllerType::mpc;
+  sw.seeds = {2, 5};
+  const std::vector<SweepRow> rows = rows_of(sw, {0, sw.runs()});
+  ASSERT_EQ(rows.size(), 2u);
+  for (const SweepRow& row : rows) {
+    Spec spec = sw.cells[0];
+    spec.disturbance.seed = row.seed;
+    const RunResult r = run(spec);
+    ASSERT_TRUE(r.mpc);
+    EXPECT_EQ(row.cost, r.metrics.cost);
+    EXPECT_EQ(row.max_position_error, r.metrics.max_position_error);
+    EXPECT_EQ(row.saturated_steps, r.metrics.saturated_steps);
+    EXPECT_EQ(row.iterations, r.plan.solver.iterations + r.mpc->iterations);
+  }
+  EXPECT_NE(rows[0].cost, rows[1].cost);
+}
+
 TEST(Sweep, RowOfASaturatingRunIsTheMetricsOfRunToo) {
   Sweep sw;
   sw.cells = {pushed_hover(2.0)};

@@ -128,6 +128,34 @@ inline SweepRow fly_row(const Spec& spec, const Plan& plan, int cell, std::uint6
   return row;
 }
 
+// MPC re-solves during the flight, so its plan depends on the pushes: each of its (cell, seed)
+// runs is a whole run().
+inline SweepRow run_row(const Spec& spec, int cell, std::uint64_t seed, const SweepSettings& settings) {
+  Spec seeded = spec;
+  seeded.disturbance.seed = seed;
+  const RunResult r = run(seeded);
+  const Metrics& m = r.metrics;
+  const Trajectory& tr = r.trajectory;
+  bool in_range = true;
+  for (const Vec6& z : tr.z) in_range = in_range && in_state_range(z);
+  SweepRow row;
+  row.cell = cell;
+  row.seed = seed;
+  row.cost = detail::finite_or_inf(m.cost);
+  row.max_position_error = detail::finite_or_inf(m.max_position_error);
+  row.rms_position_error = detail::finite_or_inf(m.rms_position_error);
+  row.max_abs_u = detail::finite_or_inf(std::max(std::abs(m.u_min_seen), std::abs(m.u_max_seen)));
+  row.saturated_steps = m.saturated_steps;
+  const Vec6& z = tr.z.back();
+  const Vec6& z_des = tr.z_des.back();
+  row.final_error = detail::finite_or_inf(std::hypot(z[kX] - z_des[kX], z[kY] - z_des[kY]));
+  row.lost = !(row.max_position_error <= settings.lost_distance) || !in_range;
+  row.success = !row.lost && row.final_error < settings.success_tolerance;
+  row.status = r.plan.solver.status;
+  row.iterations = r.plan.solver.iterations + static_cast<int>(r.mpc ? r.mpc->iterations : 0);
+  return row;
+}
+
 // The last cell a worker planned, so consecutive runs of one cell plan it once.
 struct PlanCache {
   int cell = -1;
@@ -144,6 +172,11 @@ long long run_sweep_range(const Sweep& sweep, RunRange range, PlanCache& cache, 
     if (stop && stop()) break;
     const RunIndex at = run_index(k, sweep.seeds.size());
     const Spec& spec = sweep.cells[at.cell];
+    if (spec.controller.type == ControllerType::mpc) {
+      on_row(k, run_row(spec, at.cell, sweep.seeds[at.seed_index], sweep.settings));
+      ++done;
+      continue;
+    }
     if (cache.cell != at.cell) {
       cache.plan = make_plan(spec, spec.initial_state);
       cache.cell = at.cell;
