@@ -6,8 +6,9 @@ Starts `quadlab serve` on a free loopback port, then measures, each phase bounde
      and errors with 32 concurrent clients;
   2. CPU of the server process with 32 live sessions, first unwatched, then each streaming its
      events to a client (frames ≤ 60/s), and the frame and step rates the clients receive;
-  3. the delay from a PATCH to the next `plan` event carrying its revision, for hover (LQR) and
-     flip (iLQR, warm-started), and how many solves a burst of 20 PATCHes started;
+  3. the delay from a PATCH to the next `plan` event carrying its revision, for hover (LQR),
+     flip (iLQR, warm-started) and a target move on a live MPC hover (the dashboard's drag), and
+     how many solves a burst of 20 PATCHes started;
 and stops the server. The clients share the machine with the server, so on a small machine the
 figures are a floor, not a ceiling.
 
@@ -241,8 +242,9 @@ def sessions_cpu(port, pid, count, seconds):
 
 
 def patch_to_plan(port, scenario, patches, patch_body):
+    """scenario: a name, or a whole (partial) spec to create the session with."""
     conn = http.client.HTTPConnection(HOST, port, timeout=30)
-    sid = create_session(conn, {"scenario": scenario})
+    sid = create_session(conn, scenario if isinstance(scenario, dict) else {"scenario": scenario})
     stream = Stream(port, sid)
     stream.start()
     stream.wait_plan(0, 5)
@@ -291,6 +293,10 @@ def main():
             port, "hover", 20, lambda i: {"controller": {"Q": [100 + 10 * i, 10, 100, 10, 10, 1]}})
         report["patch_to_plan_flip"] = patch_to_plan(
             port, "flip", 10, lambda i: {"controller": {"R": [1 + 0.05 * i, 1]}})
+        # The dashboard's target drag on a live MPC session: the first window for the new target.
+        report["target_to_window_mpc"] = patch_to_plan(
+            port, {"scenario": "hover", "controller": {"type": "mpc"}}, 20,
+            lambda i: {"reference": {"target": [0.1 * i, 0, 0.05 * i, 0, 0, 0]}})
     finally:
         stop_server(proc)
     text = json.dumps(report, indent=2)
