@@ -92,7 +92,7 @@ void Session::replan_loop() {
     if (stopping_) return;
     const bool continuous = !solve_pending_;  // an MPC re-plan nobody asked for: no iteration notes
     solve_pending_ = false;
-    const bool from_start = solve_from_start_;
+    const bool from_start = !continuous && solve_from_start_;  // a re-plan nobody asked for flies on from here
     const std::uint64_t request = request_id_.load();
     const std::shared_ptr<const Spec> spec = spec_;
     const std::uint64_t revision = revision_;

@@ -211,6 +211,35 @@ TEST(SessionMpc, EveryStepAWindowStartsAheadOfTheVehicleAndAPushBendsIt) {
   EXPECT_LT(std::abs(bent->plan.z.back()[kX]), 0.25 * coast) << "coasting would reach x = " << coast;
 }
 
+// A reset after an edit re-solves from step 0 once; the re-plans after it go on from the vehicle,
+// with the edited weights, each window reaching 1 s past it.
+TEST(SessionMpc, AfterAResetTheWindowsMoveOnWithTheVehicle) {
+  auto session = start_session(mpc_spec("hover"));
+  StreamCursor cursor = pause_and_follow(*session);
+  const auto heavier = [](const Spec& s) {
+    Spec t = s;
+    t.controller.Q[0] = 200.0;
+    return t;
+  };
+  ASSERT_EQ(session->edit(heavier, std::nullopt), EditStatus::applied);
+  send(*session, SessionAction::reset);  // the initial plan predates the edit: a solve from step 0
+  std::shared_ptr<const server::FlightPlan> last;
+  for (int i = 0; i < 40; ++i) {
+    send(*session, SessionAction::step);
+    const auto deadline = SessionClock::now() + std::chrono::milliseconds(500);
+    do {
+      StreamBatch b = read_batch(*session, cursor);
+      if (b.plan) last = b.plan;
+    } while ((!last || last->plan.start_step < session->view().status.step) && SessionClock::now() < deadline);
+  }
+  ASSERT_TRUE(last);
+  const int n = session->view().status.step;
+  EXPECT_GE(last->plan.start_step, n - 1);
+  EXPECT_GE(last->plan.start_step + static_cast<int>(last->plan.u.size()), n + 90)
+      << "the window should reach about 1 s past the vehicle";
+  EXPECT_EQ(last->spec->controller.Q[0], 200.0);
+}
+
 // In real time at 100 steps/s a live MPC session re-plans about every step, and each window flies.
 TEST(SessionMpc, InRealTimeTheWindowIsReSolvedAndFlownAboutEveryStep) {
   auto session = start_session(mpc_spec("circle"));
