@@ -105,6 +105,42 @@ describe('quadlab dashboard', () => {
     });
   });
 
+  test('the wheel over a slider scrolls the panel and sends no PATCH unless the control is focused', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      let patches = 0;
+      page.on('request', (req) => { if (req.method() === 'PATCH') patches++; });
+      const slider = controller(page, 'R u1').locator('.lil-slider');
+      await slider.scrollIntoViewIfNeeded();
+      // How far every ancestor of the slider is scrolled, the page included.
+      const scrolled = () => slider.evaluate((el) => {
+        let sum = window.scrollY;
+        for (let a = el.parentElement; a; a = a.parentElement) sum += a.scrollTop;
+        return sum;
+      });
+      const before = await scrolled();
+      const r1 = await debug(page, () => window.__quadlab.params.r0);
+      const box = await slider.boundingBox();
+      await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
+      for (let i = 0; i < 5; i++) await page.mouse.wheel(0, 100);
+      await sleep(800); // past lil-gui's 400 ms wheel debounce
+      assert.equal(patches, 0, 'a wheel over an unfocused slider sent PATCHes');
+      assert.equal(await debug(page, () => window.__quadlab.params.r0), r1, 'the weight changed');
+      assert.ok((await scrolled()) > before, 'the panel did not scroll');
+
+      // Focused, the wheel tunes the value (lil-gui's own behaviour): the target's typed box. The
+      // weights have no typed entry yet, so their sliders never take the wheel.
+      const input = controller(page, 'x (m)').locator('input');
+      await input.scrollIntoViewIfNeeded();
+      const x0 = await debug(page, () => window.__quadlab.params.targetX);
+      await input.focus();
+      const ibox = await input.boundingBox();
+      await page.mouse.move(ibox.x + ibox.width / 2, ibox.y + ibox.height / 2);
+      await page.mouse.wheel(0, -100);
+      await page.waitForFunction((v) => window.__quadlab.params.targetX !== v, x0, { timeout: 3000 });
+      await page.waitForFunction(() => window.__quadlab.app.overrides.reference?.target, null, { timeout: 5000 });
+    });
+  });
+
   test('dragging a slider: at most one PATCH in flight, and the newest value wins', async () => {
     await withPage('#scenario=hover', async (page) => {
       let inFlight = 0;

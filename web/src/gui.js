@@ -3,6 +3,7 @@
 import GUI from 'lil-gui';
 import { mergeSpec } from './spec.js';
 import { firstValue } from './thrust.js';
+import { guardWheel } from './wheel_guard.js';
 
 const Q_LABELS = ['x', 'vx', 'y', 'vy', 'θ', 'ω'];
 const LOG_Q = [-2, 3]; // sliders move over log10 of the weight: 0.01 … 1000
@@ -60,6 +61,7 @@ function logSlider(folder, key, range, label, onChange) {
 export function init(container, guiHandlers) {
   handlers = guiHandlers;
   gui = new GUI({ container, title: 'quadlab' });
+  guardWheel(gui.domElement);
   controls = {};
 
   const setup = gui.addFolder('Scenario');
