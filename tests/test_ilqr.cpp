@@ -171,6 +171,26 @@ TEST(Ilqr, FlipWithThrustLimitsStaysInTheBoxAndStillFlips) {
   EXPECT_LT(run(*scenario_spec("flip")).metrics.u_min_seen, 0.0);
 }
 
+// A live session that switches thrust limits on mid-flip re-solves from the vehicle's state,
+// warm-started from the unlimited plan's controls clamped to the box. From step 370 that warm
+// start alone "converges" to a plan 40× the optimal cost that ends at (5.1, −1.8); make_plan also
+// solves from hover controls and keeps the cheaper plan, which lands (red without the cold start).
+TEST(Ilqr, AWarmReSolveIntoNewThrustLimitsKeepsTheBetterOfWarmAndColdStarts) {
+  const Spec flip = *scenario_spec("flip");
+  const RunResult unlimited = run(flip);
+  Spec limited = flip;
+  limited.controller.u_min = Vec2::Constant(0.0);
+  limited.controller.u_max = Vec2::Constant(6.0);
+  constexpr int n = 370;
+  const std::vector<Vec2> warm(unlimited.plan.u.begin() + n, unlimited.plan.u.end());
+  const Plan p = make_plan(limited, unlimited.trajectory.z[n], n, {}, warm);
+  const Plan cold = make_plan(limited, unlimited.trajectory.z[n], n);
+  EXPECT_LE(p.solver.cost, cold.solver.cost);
+  const Vec6 end = p.z.back();
+  EXPECT_LT(std::hypot(end[kX] - 3.0, end[kY]), 0.05) << "ends at (" << end[kX] << ", " << end[kY] << ")";
+  for (const Vec2& u : p.u) EXPECT_TRUE(u.minCoeff() >= 0.0 && u.maxCoeff() <= 6.0);
+}
+
 TEST(Ilqr, CallbackSeesEveryIterationAndCanCancel) {
   Spec spec = *scenario_spec("flip");
   int calls = 0;
