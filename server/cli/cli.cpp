@@ -65,7 +65,7 @@ Spec resolve(const RunOptions& o) {
 }  // namespace
 
 int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
-  try {
+  return exit_code_of(err, [&] {
     if (o.format != "json" && o.format != "csv") throw invalid_field("--format", "must be json or csv");
     const Spec spec = resolve(o);
     const RunResult result = run(spec);
@@ -74,13 +74,7 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
     else
       out << result_to_json(spec, result).dump() << '\n';
     return out.good() ? 0 : 1;
-  } catch (const ApiError& e) {
-    err << "error: " << (e.field.empty() ? "" : e.field + ": ") << e.what() << '\n';
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << '\n';
-    return 1;
-  }
+  });
 }
 
 int scenarios_command(std::ostream& out) {

@@ -132,18 +132,12 @@ int merge_rows(const std::vector<std::string>& files, std::ostream& out) {
 }  // namespace
 
 int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
-  try {
+  return exit_code_of(err, [&] {
     if (o.args.empty()) throw invalid_field("FILE", "is required");
     if (o.args[0] == "merge") return merge_rows({o.args.begin() + 1, o.args.end()}, out);
     if (o.args.size() > 1) throw invalid_field("FILE", "one sweep file (or: sweep merge FILES...)");
     return run_sweep_file(o, out, err);
-  } catch (const ApiError& e) {
-    err << "error: " << (e.field.empty() ? "" : e.field + ": ") << e.what() << '\n';
-    return kExitBadInput;
-  } catch (const std::exception& e) {
-    err << "error: " << e.what() << '\n';
-    return 1;
-  }
+  });
 }
 
 bool stderr_is_terminal() { return ::isatty(STDERR_FILENO) == 1; }
