@@ -209,7 +209,9 @@ TEST(SessionMpc, EveryStepAWindowStartsAheadOfTheVehicleAndAPushBendsIt) {
     if (b.plan && b.plan->plan.start_step > n + 1) bent = b.plan;
   }
   ASSERT_TRUE(bent) << "no window after the push";
-  EXPECT_GT(bent->plan.z.front()[kVx], 0.8) << "the window did not start from the pushed state";
+  // (The feedback slows the vehicle in the steps before the window arrives: 0.74 m/s was seen
+  // under TSan; unpushed, vx stays within centimetres per second of 0.)
+  EXPECT_GT(bent->plan.z.front()[kVx], 0.5) << "the window did not start from the pushed state";
   // And it plans back: the window ends far nearer the origin than a coast at that speed would.
   const double window_s = static_cast<double>(bent->plan.u.size()) * spec.model.dt;
   const double coast = bent->plan.z.front()[kX] + bent->plan.z.front()[kVx] * window_s;
