@@ -1,7 +1,9 @@
 #include "static_files.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <fstream>
-#include <sstream>
+#include <memory>
 #include <utility>
 
 #include "http_util.hpp"
@@ -32,15 +34,70 @@ bool inside(const fs::path& root, const fs::path& file) {
   return r == root.end();
 }
 
-std::optional<std::string> read_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return std::move(text).str();
+// A file sent as it is on disk, from a content provider of known length: httplib compresses only
+// bodies set in memory, so a precompressed file is not compressed again, and nothing is buffered.
+void send_file(httplib::Response& res, const fs::path& file, std::uintmax_t size, const std::string& type) {
+  if (size == 0) return res.set_content("", type);
+  auto in = std::make_shared<std::ifstream>(file, std::ios::binary);
+  res.set_content_provider(static_cast<std::size_t>(size), type,
+                           [in](std::size_t offset, std::size_t length, httplib::DataSink& sink) {
+                             char buf[16384];
+                             in->seekg(static_cast<std::streamoff>(offset));
+                             const auto n = static_cast<std::streamsize>(std::min(length, sizeof buf));
+                             in->read(buf, n);
+                             return in->gcount() > 0 && sink.write(buf, static_cast<std::size_t>(in->gcount()));
+                           });
 }
 
+bool has_precompressed(const fs::path& file) {
+  std::error_code ec;
+  return fs::exists(fs::path(file) += ".br", ec) || fs::exists(fs::path(file) += ".gz", ec);
+}
+
+// Vite names the files under assets/ by their content's hash: a new build gives new names, so a
+// browser may keep them for good. index.html (which names them) is asked for again each time.
+bool hashed_asset(std::string_view url_path) { return url_path.rfind("/assets/", 0) == 0; }
+
 }  // namespace
+
+bool accepts_coding(std::string_view accept_encoding, std::string_view coding) {
+  while (!accept_encoding.empty()) {
+    const std::size_t comma = accept_encoding.find(',');
+    std::string_view item = accept_encoding.substr(0, comma);
+    accept_encoding = comma == std::string_view::npos ? std::string_view() : accept_encoding.substr(comma + 1);
+    const std::size_t semi = item.find(';');
+    std::string_view name = item.substr(0, semi);
+    while (!name.empty() && name.front() == ' ') name.remove_prefix(1);
+    while (!name.empty() && name.back() == ' ') name.remove_suffix(1);
+    const bool same = name == "*" || (name.size() == coding.size() &&
+                      std::equal(name.begin(), name.end(), coding.begin(),
+                                 [](char a, char b) { return std::tolower(a) == std::tolower(b); }));
+    if (!same) continue;
+    if (semi == std::string_view::npos) return true;
+    // "q=0", "q=0.0", "q=0.000" refuse the coding; any other weight accepts it.
+    std::string_view params = item.substr(semi + 1);
+    while (!params.empty() && params.front() == ' ') params.remove_prefix(1);
+    if (params.rfind("q=", 0) != 0 && params.rfind("Q=", 0) != 0) return true;
+    params.remove_prefix(2);
+    return params.find_first_not_of("0. ") != std::string_view::npos;
+  }
+  return false;
+}
+
+std::optional<StaticVariant> choose_variant(const fs::path& file, std::string_view accept_encoding) {
+  std::error_code ec;
+  for (const auto& [coding, suffix] : {std::pair{"br", ".br"}, std::pair{"gzip", ".gz"}}) {
+    if (!accepts_coding(accept_encoding, coding)) continue;
+    fs::path compressed = file;
+    compressed += suffix;
+    const std::uintmax_t size = fs::file_size(compressed, ec);
+    if (!ec && fs::is_regular_file(compressed, ec)) return StaticVariant{compressed, coding, size};
+  }
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (ec) return std::nullopt;
+  return StaticVariant{file, "", size};
+}
+
 
 std::optional<fs::path> resolve_static(const fs::path& root, std::string_view url_path) {
   if (!safe_segments(url_path)) return std::nullopt;
@@ -82,9 +139,12 @@ void register_static_routes(httplib::Server& server, const std::string& web_root
                                       "no web app at " + root.string() +
                                           ": build it (cd web && npm run build) or pass --web-root"));
     const auto file = resolve_static(root, req.path);
-    const auto text = file ? read_file(*file) : std::nullopt;
-    if (!text) return send_error(res, ApiError(404, ErrorCode::not_found, "no file " + req.path));
-    res.set_content(*text, std::string(mime_type(*file)));
+    const auto variant = file ? choose_variant(*file, req.get_header_value("Accept-Encoding")) : std::nullopt;
+    if (!variant) return send_error(res, ApiError(404, ErrorCode::not_found, "no file " + req.path));
+    if (!variant->coding.empty()) res.set_header("Content-Encoding", variant->coding);
+    if (has_precompressed(*file)) res.set_header("Vary", "Accept-Encoding");  // caches keep one per coding
+    res.set_header("Cache-Control", hashed_asset(req.path) ? "public, max-age=31536000, immutable" : "no-cache");
+    send_file(res, variant->path, variant->size, std::string(mime_type(*file)));
   });
 }
 

@@ -1,6 +1,7 @@
 // The web app's files: index, MIME types, folders, and no way out of the web root.
 #include "raw_http.hpp"
 #include "server_fixture.hpp"
+#include "static_files.hpp"
 
 namespace quadlab::test {
 namespace {
@@ -86,6 +87,80 @@ TEST_F(ServerTest, WritingToAFileIs405WithAllow) {
   expect_error(res, 405, "method_not_allowed", nullptr);
   EXPECT_EQ(res->get_header_value("Allow"), "GET, HEAD");
   expect_error(cli_.Delete("/nope.html"), 404, "not_found", nullptr);
+}
+
+// A GET with these extra header lines, at the socket: the bytes exactly as sent (a client library
+// would decompress them).
+RawResponse raw_get_with(int port, const std::string& target, const std::string& headers) {
+  return raw_request(port, "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" + headers + "Connection: close\r\n\r\n");
+}
+
+int header_count(const RawResponse& res, const std::string& name) {
+  int n = 0;
+  for (std::size_t at = res.head.find("\r\n" + name + ":"); at != std::string::npos;
+       at = res.head.find("\r\n" + name + ":", at + 1))
+    ++n;
+  return n;
+}
+
+// The build writes app.js.br and app.js.gz beside app.js; they go out as they are on disk, named by
+// Content-Encoding once, never compressed again (issue 10: 1.4 s of each load was brotli at run time).
+TEST(StaticFiles, PrecompressedFilesAreSentAsTheyAreForTheCodingsTheClientAccepts) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(test_web_root()).parent_path() / "web-precompressed";
+  fs::create_directories(root / "assets");
+  const std::string js(5000, 'x'), br = "BROTLI-BYTES\x01\x02", gz = "\x1f\x8bGZIP-BYTES";
+  std::ofstream(root / "assets" / "app-1a2b.js", std::ios::binary) << js;
+  std::ofstream(root / "assets" / "app-1a2b.js.br", std::ios::binary) << br;
+  std::ofstream(root / "assets" / "app-1a2b.js.gz", std::ios::binary) << gz;
+  std::ofstream(root / "index.html") << "<!doctype html>";
+  auto config = TestServer::default_config();
+  config.web_root = root.string();
+  TestServer server(config);
+  const int port = server.port();
+
+  const struct {
+    const char* accept;
+    const std::string* body;
+    const char* coding;
+  } cases[] = {
+      {"Accept-Encoding: gzip, deflate, br\r\n", &br, "br"},
+      {"Accept-Encoding: gzip\r\n", &gz, "gzip"},
+      {"Accept-Encoding: BR;q=0.5, gzip;q=1\r\n", &br, "br"},
+      {"Accept-Encoding: br;q=0, gzip\r\n", &gz, "gzip"},
+      {"Accept-Encoding: br;q=0.0, gzip;q=0\r\n", &js, ""},
+      {"Accept-Encoding: identity\r\n", &js, ""},
+      {"", &js, ""},
+  };
+  for (const auto& c : cases) {
+    const RawResponse res = raw_get_with(port, "/assets/app-1a2b.js", c.accept);
+    EXPECT_EQ(res.status, 200) << c.accept;
+    EXPECT_EQ(res.body, *c.body) << c.accept;
+    EXPECT_EQ(raw_header(res, "Content-Encoding"), c.coding) << c.accept;
+    EXPECT_LE(header_count(res, "Content-Encoding"), 1) << c.accept;
+    EXPECT_EQ(raw_header(res, "Content-Type"), "text/javascript; charset=utf-8") << c.accept;
+    EXPECT_EQ(raw_header(res, "Content-Length"), std::to_string(c.body->size())) << c.accept;
+    EXPECT_EQ(raw_header(res, "Vary"), "Accept-Encoding") << c.accept;
+    EXPECT_EQ(raw_header(res, "Cache-Control"), "public, max-age=31536000, immutable") << c.accept;
+  }
+  // index.html names the hashed files, so it is asked for again each time; with nothing
+  // precompressed beside it, it is sent as it is.
+  const RawResponse index = raw_get_with(port, "/", "Accept-Encoding: gzip, br\r\n");
+  EXPECT_EQ(index.body, "<!doctype html>");
+  EXPECT_EQ(raw_header(index, "Cache-Control"), "no-cache");
+  EXPECT_EQ(raw_header(index, "Content-Encoding"), "");
+  fs::remove_all(root);
+}
+
+TEST(StaticFiles, AcceptEncodingIsReadAsTheStandardSaysIncludingZeroWeights) {
+  EXPECT_TRUE(server::accepts_coding("gzip, deflate, br", "br"));
+  EXPECT_TRUE(server::accepts_coding(" br ;q=0.1", "br"));
+  EXPECT_TRUE(server::accepts_coding("*", "gzip"));
+  EXPECT_FALSE(server::accepts_coding("br;q=0", "br"));
+  EXPECT_FALSE(server::accepts_coding("br; q=0.000", "br"));
+  EXPECT_FALSE(server::accepts_coding("brotli, xgzip", "br"));
+  EXPECT_FALSE(server::accepts_coding("brotli, xgzip", "gzip"));
+  EXPECT_FALSE(server::accepts_coding("", "gzip"));
 }
 
 TEST(StaticFiles, AMissingWebRootGivesAHintAndTheApiStillWorks) {

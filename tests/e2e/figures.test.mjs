@@ -36,14 +36,17 @@ describe('dashboard figures', () => {
   test('bundle size', () => {
     const assets = path.join(WEB_ROOT, 'assets');
     let raw = 0;
-    let gzip = 0;
-    for (const name of fs.readdirSync(assets)) {
+    let br = 0;
+    for (const name of fs.readdirSync(assets).filter((n) => !/\.(br|gz)$/.test(n))) {
       const bytes = fs.readFileSync(path.join(assets, name));
       raw += bytes.length;
-      gzip += zlib.gzipSync(bytes).length;
+      // The build's own brotli file is what goes on the wire; it must decode to the asset.
+      const compressed = fs.readFileSync(path.join(assets, `${name}.br`));
+      assert.ok(zlib.brotliDecompressSync(compressed).equals(bytes), `${name}.br is not ${name}`);
+      br += compressed.length;
     }
     report('bundle size (JS + CSS)', raw / 1024, 'KiB');
-    report('bundle size gzip', gzip / 1024, 'KiB');
+    report('bundle size brotli (as sent)', br / 1024, 'KiB');
     assert.ok(raw > 0);
   });
 
@@ -59,12 +62,15 @@ describe('dashboard figures', () => {
           load: nav.loadEventEnd,
           frame: window.__quadlab.app.metrics.firstFrameMs,
           slowest: { name: slowest.name.split('/').pop(), ms: slowest.duration, bytes: slowest.encodedBodySize },
+          // Every asset came compressed: fewer bytes on the wire than it decodes to.
+          uncompressed: assets.filter((r) => !(r.encodedBodySize < r.decodedBodySize)).map((r) => r.name),
         };
       });
       report('page load: slowest asset fetch', load.slowest.ms, `ms (${load.slowest.name}, ${load.slowest.bytes} B on the wire)`);
       report('page load: DOMContentLoaded', load.dom, 'ms');
       report('page load: load event', load.load, 'ms');
       report('page load: first streamed frame on screen (after its render)', load.frame, 'ms');
+      assert.deepEqual(load.uncompressed, []);
 
       const sample = () => debug(page, () => ({
         ...window.__quadlab.sceneStats(),
