@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -32,8 +33,13 @@ namespace quadlab::test {
 //   <tmp>/quadlab-api-<pid>/secret.txt
 inline std::filesystem::path test_web_root() {
   namespace fs = std::filesystem;
+  static const fs::path base = fs::temp_directory_path() / ("quadlab-api-" + std::to_string(::getpid()));
   static const fs::path root = [] {
-    const fs::path base = fs::temp_directory_path() / ("quadlab-api-" + std::to_string(::getpid()));
+    // Gone when the test process ends: every run (and CI) made one more folder in /tmp before.
+    std::atexit([] {
+      std::error_code ec;
+      fs::remove_all(base, ec);
+    });
     const fs::path web = base / "web";
     fs::create_directories(web / "sub");
     const auto write = [](const fs::path& p, const std::string& text) { std::ofstream(p) << text; };

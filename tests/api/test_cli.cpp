@@ -37,6 +37,7 @@ CliResult cli(const std::string& args, const std::string& stdin_text = "") {
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   r.out = slurp(dir / "out");
   r.err = slurp(dir / "err");
+  fs::remove_all(dir);
   return r;
 }
 
@@ -89,6 +90,7 @@ TEST(Cli, SpecFileMergesOverTheScenarioAndFlagsOverBoth) {
   EXPECT_EQ(j["spec"]["controller"]["Q"][0], 100.0);
   EXPECT_EQ(j["spec"]["disturbance"]["enabled"], true);
   EXPECT_EQ(j["spec"]["disturbance"]["seed"], 42);
+  fs::remove(file);
 }
 
 TEST(Cli, CsvHasOneRowPerStep) {

@@ -136,6 +136,7 @@ Exit run_cli(const std::string& args) {
   e.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   std::ifstream in(err_path);
   std::getline(in, e.err);
+  std::filesystem::remove(err_path);
   return e;
 }
 
