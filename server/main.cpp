@@ -1,4 +1,4 @@
-// quadlab: run a scenario or a sweep, print the scenarios, or serve the HTTP API and the web app.
+// quadlab: run a scenario, a comparison or a sweep, print the scenarios, or serve the HTTP API and the web app.
 // Parsing only; the commands live in cli.cpp and serve.cpp.
 #include <iostream>
 
@@ -32,6 +32,11 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--shard", sweep.shard, "Run shard i of n (i/n, 0-based) of the runs");
   sweep_cmd->add_option("--out", sweep.out, "Write the rows here: JSON lines, or CSV if it ends in .csv");
 
+  CompareOptions compare;
+  CLI::App* compare_cmd = app.add_subcommand("compare", "Fly variants of a spec on the same pushes (FILE); print a table");
+  compare_cmd->add_option("file", compare.file, "The comparison: {\"base\": spec, \"variants\": [...]} ('-': stdin)")->required();
+  compare_cmd->add_option("--format", compare.format, "table or json")->capture_default_str();
+
   ServeOptions serve;
   CLI::App* serve_cmd = app.add_subcommand("serve", "Serve the HTTP API and the web app");
   serve_cmd->add_option("--host", serve.host, "Address to bind (loopback unless told)")->capture_default_str();
@@ -51,6 +56,7 @@ int main(int argc, char** argv) {
     return run_command(run, std::cout, std::cerr);
   }
   if (*serve_cmd) return serve_command(serve);
+  if (*compare_cmd) return compare_command(compare, std::cout, std::cerr);
   if (*sweep_cmd) {
     sweep.progress_terminal = stderr_is_terminal();
     return sweep_command(sweep, std::cout, std::cerr);

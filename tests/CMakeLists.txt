@@ -11,6 +11,7 @@ add_executable(quadlab_core_tests
   test_scenarios.cpp
   test_mpc.cpp
   test_sweep.cpp
+  test_compare.cpp
 )
 target_link_libraries(quadlab_core_tests PRIVATE quadlab::core GTest::gtest_main)
 gtest_discover_tests(quadlab_core_tests DISCOVERY_TIMEOUT 60)

@@ -21,10 +21,18 @@ class Pushes {
 
   bool due(int i) const { return d_.enabled && d_.period_steps > 0 && i % d_.period_steps == 0; }
 
+  // The next push: Δ(vx, vy, ω), drawn in that order.
+  Eigen::Vector3d next() {
+    Eigen::Vector3d d;
+    for (int k = 0; k < 3; ++k) d[k] = draw_(rng_);
+    return d;
+  }
+
   void apply(Vec6& z) {
-    z[kVx] += draw_(rng_);
-    z[kVy] += draw_(rng_);
-    z[kOmega] += draw_(rng_);
+    const Eigen::Vector3d d = next();
+    z[kVx] += d[0];
+    z[kVy] += d[1];
+    z[kOmega] += d[2];
   }
 
  private:

@@ -1,5 +1,6 @@
 add_library(quadlab_cli STATIC
   cli.cpp
+  compare_cli.cpp
   serve.cpp
   sweep_cli.cpp)
 target_include_directories(quadlab_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

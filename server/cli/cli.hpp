@@ -39,6 +39,14 @@ struct SweepOptions {
 int sweep_command(const SweepOptions& options, std::ostream& out, std::ostream& err);
 bool stderr_is_terminal();
 
+struct CompareOptions {
+  std::string file;              // the comparison document; "-" reads stdin
+  std::string format = "table";  // table | json
+};
+
+// quadlab compare: the same comparison as POST /api/compare, as a table or its JSON.
+int compare_command(const CompareOptions& options, std::ostream& out, std::ostream& err);
+
 struct ServeOptions {
   std::string host = "127.0.0.1";
   int port = 8080;  // 0: any free port

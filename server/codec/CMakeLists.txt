@@ -6,7 +6,8 @@ add_library(quadlab_codec STATIC
   solve_bodies.cpp
   spec_codec.cpp
   spec_validate.cpp
-  sweep_codec.cpp)
+  sweep_codec.cpp
+  compare_codec.cpp)
 target_include_directories(quadlab_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(quadlab_codec PUBLIC quadlab_session nlohmann_json::nlohmann_json)
 # nlohmann/json is the slow header to parse: precompiled for this layer and the ones above.

@@ -30,6 +30,10 @@ Spec spec_from_json(const nlohmann::json& partial);
 // Throws ApiError naming the first invalid field of a complete spec.
 void validate(const Spec& spec);
 
+// A valid spec's share of the work one request may take (kIlqrWorkBudget): iLQR horizon ×
+// max_iterations, MPC its whole run, LQR and TV-LQR 0.25 × horizon / kMaxHorizon. At most 1.
+double work_share(const Spec& spec);
+
 // The model alone (POST /api/linearize, /api/lqr): merged over the defaults, fields named under
 // `path` ("model.mass").
 nlohmann::json model_to_json(const ModelParams& model);

@@ -81,6 +81,12 @@ long long mpc_resolve_work(const ControllerSpec& c, int N, long long cap) {
   return work;
 }
 
+// The first window's full solve, in steps × iterations.
+long long mpc_first_work(const ControllerSpec& c, int horizon) {
+  const MpcSettings& m = c.mpc;
+  return static_cast<long long>(m.horizon == 0 ? horizon : std::min(m.horizon, horizon)) * c.max_iterations;
+}
+
 // controller.mpc's ranges; for controller mpc, the run's work against the budget.
 void validate_mpc(const ControllerSpec& c, int horizon, const std::string& controller_path) {
   const MpcSettings& m = c.mpc;
@@ -93,7 +99,7 @@ void validate_mpc(const ControllerSpec& c, int horizon, const std::string& contr
   require(m.delay_steps >= 0 && m.delay_steps <= kMaxHorizon, member(path, "delay_steps"),
           "must be between 0 and " + std::to_string(kMaxHorizon) + " steps");
   if (c.type != ControllerType::mpc) return;
-  const long long first = static_cast<long long>(m.horizon == 0 ? horizon : std::min(m.horizon, horizon)) * c.max_iterations;
+  const long long first = mpc_first_work(c, horizon);
   require(first <= kIlqrWorkBudget, member(controller_path, "max_iterations"),
           "first window × max_iterations = " + std::to_string(first) + " exceeds the work budget of " +
               std::to_string(kIlqrWorkBudget) + "; lower max_iterations or controller.mpc.horizon");
@@ -166,6 +172,19 @@ ApiError too_fast_error(double speed, const std::string& path) {
   std::snprintf(message, sizeof message, "must be at least %g s for a live session at speed %g (%g steps per second at most)",
                 speed / kMaxLiveStepsPerSecond, speed, kMaxLiveStepsPerSecond);
   return invalid_field(member(path, "dt"), message);
+}
+
+double work_share(const Spec& s) {
+  const ControllerSpec& c = s.controller;
+  switch (c.type) {
+    case ControllerType::ilqr:
+      return static_cast<double>(s.horizon) * c.max_iterations / static_cast<double>(kIlqrWorkBudget);
+    case ControllerType::mpc:
+      return static_cast<double>(mpc_first_work(c, s.horizon) + mpc_resolve_work(c, s.horizon, kIlqrWorkBudget)) /
+             static_cast<double>(kIlqrWorkBudget);
+    default:  // LQR and TV-LQR over kMaxHorizon steps take at most about a quarter of the budget's time
+      return 0.25 * s.horizon / kMaxHorizon;
+  }
 }
 
 void validate(const Spec& s) {

@@ -106,6 +106,29 @@ constexpr const char* kSchemas = R"json({
       "replans": {"type": "integer", "minimum": 0}, "iterations": {"type": "integer", "minimum": 0},
       "solve_ms": {"type": "object", "required": ["p50", "p99", "max"], "description": "wall time per re-solve",
         "properties": {"p50": {"type": "number"}, "p99": {"type": "number"}, "max": {"type": "number"}}}}}}},
+  "Push": {"type": "object", "required": ["n", "impulse"], "properties": {
+    "n": {"type": "integer", "minimum": 0, "description": "after step n"},
+    "impulse": {"type": "array", "items": {"type": "number"}, "minItems": 3, "maxItems": 3,
+      "description": "added to (vx, vy, omega)"}}},
+  "CompareRequest": {"type": "object", "additionalProperties": false, "required": ["variants"], "properties": {
+    "base": {"$ref": "#/components/schemas/SpecPatch"},
+    "variants": {"type": "array", "minItems": 1, "maxItems": 8, "items": {"type": "object",
+      "additionalProperties": false, "required": ["name"], "properties": {
+        "name": {"type": "string", "minLength": 1, "maxLength": 64},
+        "patch": {"$ref": "#/components/schemas/SpecPatch"}}}}}},
+  "ComparisonRow": {"type": "object", "required": ["name", "cost", "max_position_error", "rms_position_error",
+      "max_abs_u", "saturated_steps", "settle_time"], "properties": {
+    "name": {"type": "string"}, "cost": {"type": "number", "nullable": true},
+    "max_position_error": {"type": "number", "nullable": true}, "rms_position_error": {"type": "number", "nullable": true},
+    "max_abs_u": {"type": "number", "nullable": true}, "saturated_steps": {"type": "integer"},
+    "settle_time": {"type": "number", "nullable": true,
+      "description": "s: from then on the position error stays within 0.1 m; null if it ends outside"}}},
+  "Comparison": {"type": "object", "required": ["pushes", "runs", "table"], "properties": {
+    "pushes": {"type": "array", "items": {"$ref": "#/components/schemas/Push"}},
+    "runs": {"type": "array", "items": {"allOf": [{"$ref": "#/components/schemas/Result"}, {"type": "object",
+      "required": ["name", "pushes"], "properties": {"name": {"type": "string"},
+        "pushes": {"type": "array", "items": {"$ref": "#/components/schemas/Push"}}}}]}},
+    "table": {"type": "array", "items": {"$ref": "#/components/schemas/ComparisonRow"}}}},
   "LinearizeRequest": {"type": "object", "additionalProperties": false, "properties": {
     "model": {"$ref": "#/components/schemas/Model"}, "z": {"$ref": "#/components/schemas/Vec6"},
     "u": {"$ref": "#/components/schemas/Vec2"}}},

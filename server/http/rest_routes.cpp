@@ -1,5 +1,6 @@
 #include "route_handlers.hpp"
 
+#include "compare_codec.hpp"
 #include "http_util.hpp"
 #include "openapi.hpp"
 #include "quadlab/scenarios.hpp"
@@ -53,6 +54,15 @@ void post_runs(const httplib::Request& req, httplib::Response& res, RouteContext
     res.set_content(result_to_csv(result), "text/csv; charset=utf-8");
   else
     send_json(res, result_to_json(spec, result));
+}
+
+void post_compare(const httplib::Request& req, httplib::Response& res, RouteContext& c) {
+  const CompareRequest request = parse_compare(read_json_body(req));
+  const SolveGate::Slot slot(c.solves);  // one slot: the variants fly one after another
+  require_slot(slot, c.solves, res);
+  std::vector<RunResult> runs;
+  for (const CompareVariant& v : request.variants) runs.push_back(run(v.spec));
+  send_json(res, comparison_to_json(request, runs));
 }
 
 void post_linearize(const httplib::Request& req, httplib::Response& res, RouteContext&) {

@@ -34,6 +34,8 @@ const std::vector<Route>& api_routes() {
        get_scenario},
       {"POST", "/api/runs", "Plan and fly a whole run (JSON, or CSV with ?format=csv or Accept: text/csv)",
        "SpecPatch", "Result", 200, kJson, kBounded, post_runs, true},
+      {"POST", "/api/compare", "Fly variants of a spec on the same pushes; their results and a table",
+       "CompareRequest", "Comparison", 200, kJson, kBounded, post_compare},
       {"POST", "/api/linearize", "A and B of the discrete step at (z, u)", "LinearizeRequest", "Linearization", 200,
        kJson, kBounded, post_linearize},
       {"POST", "/api/lqr", "Infinite-horizon LQR about (z, u): K, P and the closed-loop spectrum", "LqrRequest",
