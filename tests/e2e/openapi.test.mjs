@@ -98,6 +98,13 @@ describe('OpenAPI document against real responses', () => {
     await call('POST', '/api/linearize', { body: { z: [0, 0] } });
     await call('POST', '/api/lqr', { body: { Q: [10, 1, 10, 1, 1, 1] } });
     await call('POST', '/api/lqr', { body: { R: [1, -1] } });
+    await call('POST', '/api/compare', {
+      body: {
+        base: { horizon: 30, disturbance: { enabled: true, period_steps: 10 } },
+        variants: [{ name: 'LQR', patch: { controller: { type: 'lqr' } } }, { name: 'iLQR', patch: { controller: { type: 'ilqr' } } }],
+      },
+    });
+    await call('POST', '/api/compare', { body: { variants: [{ name: 'x', patch: { horizon: 7 } }] } });
     await call('DELETE', '/api/health');
     await call('GET', '/api/nope');
     await call('GET', `/api/scenarios/${'x'.repeat(20000)}`);
