@@ -40,6 +40,7 @@ Session::Session(std::string id, Spec spec, double speed, std::shared_ptr<const 
       pushes_spec_(initial->spec->disturbance),
       frames_(settings.frame_capacity),
       notes_(settings.note_capacity),
+      recording_(settings.record_capacity),
       last_activity_(SessionClock::now().time_since_epoch().count()) {
   const SolverReport& first = initial->plan.solver;
   last_solve_ = SolveSummary{first.status, first.iterations, first.solve_ms, first.cost};
@@ -184,7 +185,9 @@ void Session::step_once() {
     z_[kOmega] += impulse_[2];
     impulse_.setZero();
   }
+  r.seq = frames_.next_seq();  // what push stamps; the recording keeps it too
   frames_.push(r);
+  recording_.add(r);
   update_tracking(r, fp);
   ++n_;
   ++window_steps_;
@@ -221,6 +224,8 @@ void Session::restart() {
   z_ = spec_->initial_state;
   n_ = 0;
   ++epoch_;
+  epoch_first_seq_ = frames_.next_seq();
+  recording_.restart();
   impulse_.setZero();
   pushes_ = Pushes(initial_plan_->spec->disturbance);
   pushes_spec_ = initial_plan_->spec->disturbance;

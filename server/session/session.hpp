@@ -4,7 +4,8 @@
 //
 // Two threads per session:
 //   sim thread      advances the clock by dt per step (scaled by speed), applies commands, and
-//                   logs every step into a bounded ring that the streams read;
+//                   logs every step into a bounded ring that the streams read and into the
+//                   bounded recording of the current run;
 //   re-planner      solves make_plan whenever the spec changes, and for `mpc` re-solves the
 //                   receding window continuously (LiveMpc). The old plan flies meanwhile, so
 //                   a solve starts from the state predicted at the step where it will take effect
@@ -31,6 +32,7 @@
 #include "frame_buffer.hpp"
 #include "quadlab/simulate.hpp"
 #include "quadlab/spec.hpp"
+#include "run_recording.hpp"
 #include "session_types.hpp"
 
 namespace quadlab::server {
@@ -91,12 +93,16 @@ class Session {
   void stream_opened();
   void stream_closed();
   int streams() const { return streams_.load(); }
-  // The cursor of a new stream: live from now, or resuming after the step with seq `last_id`.
+  // The cursor of a new stream: from step 0 of the current run (as far as the ring still holds it),
+  // or resuming after the step with seq `last_id`.
   StreamCursor open_cursor(std::optional<std::uint64_t> last_id) const;
   // Waits until there is something new for `cursor` (or `deadline`, or close) and fills batch.
   // Steps are only taken from frame_due on (the stream's frame-rate cap); the rest at once.
   void wait_events(StreamCursor& cursor, SessionClock::time_point frame_due, SessionClock::time_point deadline,
                    bool want_status, StreamBatch& batch) const;
+
+  // GET .../recording: a copy of every step of the current run, from step 0, up to the bound.
+  RunRecording recording() const;
 
   // Last request or stream close; the manager reaps sessions idle past the timeout.
   void touch();
@@ -150,6 +156,7 @@ class Session {
   Vec6 z_ = Vec6::Zero();
   int n_ = 0;
   std::uint64_t epoch_ = 0;  // bumps on reset and loop: plans from an older epoch's step n are void
+  std::uint64_t epoch_first_seq_ = 0;  // seq of the epoch's step 0: where a new stream starts
   bool paused_ = false;
   Pushes pushes_;
   DisturbanceSpec pushes_spec_;
@@ -186,6 +193,7 @@ class Session {
   // Events.
   BoundedRing<StepRecord> frames_;
   BoundedRing<Note> notes_;
+  RunRecorder recording_;  // this epoch's steps from step 0, for GET .../recording
   std::uint64_t plan_version_ = 1;    // bumps when the flying plan or its announced revision changes
   std::uint64_t status_version_ = 1;  // bumps on running/paused/finished, speed, reset
 

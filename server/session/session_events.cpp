@@ -67,15 +67,23 @@ SessionView Session::view_locked() const {
 StreamCursor Session::open_cursor(std::optional<std::uint64_t> last_id) const {
   std::lock_guard lock(mutex_);
   StreamCursor c;
-  c.next_step = frames_.next_seq();
+  // A new stream starts with the current run from its step 0, so a page that opens late (or the
+  // first page, a few frames after POST) still charts and exports every step. Steps the ring no
+  // longer holds are reported as `dropped` by read_from; GET .../recording still has them.
+  c.next_step = epoch_first_seq_;
   // Resume right after the last step the client saw; an id from the future (another session, a
-  // restarted server) just means "live from now".
+  // restarted server) is treated as no id.
   if (last_id && *last_id < frames_.next_seq()) c.next_step = *last_id + 1;
   c.next_note = notes_.next_seq();
   // A stream opened after the vehicle left the sane range still learns why it stopped.
   if (diverged_ && divergence_note_ >= notes_.oldest_seq()) c.next_note = divergence_note_;
   c.plan_version = 0;  // the current plan is sent on connect
   return c;
+}
+
+RunRecording Session::recording() const {
+  std::lock_guard lock(mutex_);
+  return recording_.snapshot();  // a memcpy of at most record_capacity steps; formatted unlocked
 }
 
 void Session::wait_events(StreamCursor& c, SessionClock::time_point frame_due, SessionClock::time_point deadline,

@@ -56,7 +56,7 @@ std::shared_ptr<Session> SessionManager::create(const Spec& spec, double speed) 
     std::snprintf(buf, sizeof buf, "s%06llx", static_cast<unsigned long long>(rng() & 0xffffff));
     id = buf;
   } while (sessions_.count(id) != 0);
-  auto session = std::make_shared<Session>(id, spec, speed, std::move(initial));
+  auto session = std::make_shared<Session>(id, spec, speed, std::move(initial), config_.session);
   sessions_.emplace(id, session);
   return session;
 }

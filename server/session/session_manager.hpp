@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "quadlab/spec.hpp"
+#include "session_types.hpp"
 
 namespace quadlab::server {
 
@@ -21,6 +22,7 @@ struct SessionConfig {
   std::size_t max_sessions = 32;            // past this create() refuses (503 + Retry-After over HTTP)
   std::chrono::seconds idle_timeout{300};   // no open stream and no command for this long → reaped
   std::chrono::milliseconds reap_interval{1000};  // how often the reaper looks; tests shorten it
+  SessionSettings session;                  // each session's buffers: stream ring, notes, recording
 };
 
 class SessionManager {

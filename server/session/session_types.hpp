@@ -40,6 +40,9 @@ struct SessionSettings {
   std::size_t frame_capacity = 1024;  // steps a stream may lag before it drops (10 s at speed 1)
   std::size_t note_capacity = 256;    // solver iterations and errors kept for slow streams
   std::size_t max_commands = 64;      // queued commands before queue_full
+  // Steps of the current run kept for GET .../recording (run_recording.hpp): the longest horizon a
+  // spec may have (kMaxHorizon), 1000 s at dt = 0.01; past it the recording says it is truncated.
+  std::size_t record_capacity = 100'000;
 };
 
 // Re-planning counters, for the session view (and the tests that check solves are not queued).
