@@ -60,8 +60,10 @@ export class RunLog {
   /**
    * Appends a frame's steps. On a live stream steps only move forward, so a step n at or below
    * the newest one means the run started over (reset, or on_end: loop) and the log restarts from
-   * it. Right after a (re)connection the server may replay steps we hold: those (same n, same t)
-   * are skipped until the stream passes our newest step.
+   * it. Right after a (re)connection the server may replay steps we hold (a new stream starts at
+   * step 0 of the run): those (the same n, t, z and u) are skipped until the stream passes our
+   * newest step. A step that differs is a run we do not hold (a reset while we were away): the
+   * log restarts from it.
    */
   add(frame) {
     this.dropped += frame.dropped ?? 0;
@@ -69,7 +71,7 @@ export class RunLog {
       const lastN = this.n.length ? this.n[this.n.length - 1] : -1;
       if (step.n <= lastN) {
         const i = lowerBound(this.n, step.n);
-        if (this.replaying && this.n[i] === step.n && this.t[i] === step.t) {
+        if (this.replaying && this.holds(i, step)) {
           this.duplicates++;
           continue;
         }
@@ -81,6 +83,13 @@ export class RunLog {
     }
     if (this.n.length > MAX_STEPS) this.dropFront(this.n.length - MAX_STEPS);
     this.version++;
+  }
+
+  /** Is `step` the one at index i, value for value? (The server's numbers round-trip exactly.) */
+  holds(i, step) {
+    return this.n[i] === step.n && this.t[i] === step.t
+      && this.z.every((c, k) => c[i] === step.z[k])
+      && this.u.every((c, k) => c[i] === (step.u?.[k] ?? null));
   }
 
   push(step) {
