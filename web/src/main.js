@@ -155,7 +155,10 @@ async function main() {
     },
     push: (impulse) => session.command('push', impulse),
     follow: scene.setFollow,
-    exportRun: (kind) => exportRun(kind, log, app),
+    exportRun: async (kind) => {
+      const warning = await exportRun(kind, log, app, session.id);
+      if (warning) status.toast('warn', warning);
+    },
     copyLink: async () => status.toast('info', await copyLink()),
   });
   window.addEventListener('pagehide', () => session.stop());
