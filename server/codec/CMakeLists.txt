@@ -1,6 +1,7 @@
 add_library(quadlab_codec STATIC
   json_fields.cpp
   json_parse.cpp
+  recording_codec.cpp
   result_codec.cpp
   session_codec.cpp
   solve_bodies.cpp

@@ -72,7 +72,7 @@ json result_to_json(const Spec& spec, const RunResult& result) {
 
 std::string result_to_csv(const RunResult& result) {
   const Trajectory& tr = result.trajectory;
-  std::string out = "t,x,vx,y,vy,theta,omega,u1,u2,x_des,vx_des,y_des,vy_des,theta_des,omega_des\n";
+  std::string out(kTrajectoryCsvHeader);
   out.reserve(out.size() + tr.z.size() * 15 * 22);
   for (std::size_t n = 0; n < tr.z.size(); ++n) {
     append_number(out, tr.t[n]);

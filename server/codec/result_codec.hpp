@@ -1,6 +1,7 @@
 #pragma once
 // JSON and CSV views of results and plans (docs/API.md, "The result").
 #include <string>
+#include <string_view>
 
 #include <nlohmann/json.hpp>
 
@@ -10,6 +11,10 @@
 #include "quadlab/run.hpp"
 
 namespace quadlab::server {
+
+// The CSV columns of a trajectory (runs and session recordings), with its newline.
+inline constexpr std::string_view kTrajectoryCsvHeader =
+    "t,x,vx,y,vy,theta,omega,u1,u2,x_des,vx_des,y_des,vy_des,theta_des,omega_des\n";
 
 nlohmann::json result_to_json(const Spec& spec, const RunResult& result);
 std::string result_to_csv(const RunResult& result);

@@ -19,6 +19,10 @@ inline constexpr std::size_t kMaxBodyBytes = kMaxDocumentBytes;  // enforced for
 // Content-Type is not application/json) or 400 (not valid JSON). An empty body reads as {}.
 nlohmann::json read_json_body(const httplib::Request& req);
 
+// CSV when asked by ?format=csv or by an Accept header that names text/csv; ?format=json forces
+// JSON. Throws ApiError 422 on field "format" for any other format.
+bool wants_csv(const httplib::Request& req);
+
 void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);
 void send_error(httplib::Response& res, const ApiError& error);
 

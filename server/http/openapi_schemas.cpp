@@ -144,6 +144,19 @@ constexpr const char* kSchemas = R"json({
         "superseded": {"type": "integer"}, "failed": {"type": "integer"}}},
     "last_solve": {"type": "object", "nullable": true, "properties": {"status": {"type": "string"},
       "iterations": {"type": "integer"}, "solve_ms": {"type": "number"}, "cost": {"type": "number"}}}}},
+  "SessionRecording": {"type": "object",
+    "required": ["count", "total_steps", "truncated", "max_steps", "n", "t", "z", "u", "z_des"],
+    "description": "every step of the current run (since the last reset or loop), from step 0, one entry per step in each array",
+    "properties": {
+      "count": {"type": "integer", "minimum": 0, "description": "steps in this body: n = 0..count-1"},
+      "total_steps": {"type": "integer", "minimum": 0, "description": "steps the run has had; more than count when truncated"},
+      "truncated": {"type": "boolean", "description": "the run is longer than max_steps: only its first max_steps steps are here"},
+      "max_steps": {"type": "integer", "description": "steps a recording keeps"},
+      "n": {"type": "array", "items": {"type": "integer"}},
+      "t": {"type": "array", "items": {"type": "number", "nullable": true}, "description": "s"},
+      "z": {"type": "array", "items": {"$ref": "#/components/schemas/Vec6"}},
+      "u": {"type": "array", "items": {"$ref": "#/components/schemas/Vec2"}},
+      "z_des": {"type": "array", "items": {"$ref": "#/components/schemas/Vec6"}}}},
   "SessionCreated": {"allOf": [{"$ref": "#/components/schemas/SessionView"}, {"type": "object",
     "properties": {"events_url": {"type": "string"}}}]}
 })json";
@@ -176,6 +189,8 @@ void fill_from_code(nlohmann::json& s) {
   prop("SessionView", "status")["enum"] = names<SessionState>();
   prop("SessionView", "tracking")["enum"] = names<Tracking>();
   s["SessionView"]["properties"]["last_solve"]["properties"]["status"]["enum"] = names<SolveStatus>();
+  prop("SessionRecording", "max_steps")["description"] =
+      "steps a recording keeps (" + std::to_string(SessionSettings{}.record_capacity) + " by default)";
   s["Speed"]["minimum"] = kMinSpeed;
   s["Speed"]["maximum"] = kMaxSpeed;
 }

@@ -7,7 +7,8 @@ namespace quadlab::server {
 
 // Stateless REST: health, scenarios, whole runs, linearization, LQR, the OpenAPI document.
 RouteFunction get_health, get_scenarios, get_scenario, post_runs, post_linearize, post_lqr, get_openapi;
-// Live sessions: create, view, edit, delete, commands, events.
-RouteFunction post_session, get_session, patch_session, delete_session, post_session_command, get_session_events;
+// Live sessions: create, view, edit, delete, commands, events, recording.
+RouteFunction post_session, get_session, patch_session, delete_session, post_session_command, get_session_events,
+    get_session_recording;
 
 }  // namespace quadlab::server

@@ -49,6 +49,9 @@ const std::vector<Route>& api_routes() {
        200, kJson, false, post_session_command},
       {"GET", "/api/sessions/{id}/events", "Server-sent events: frame, plan, solver, status, error", "", "", 200,
        kEvents, false, get_session_events},
+      {"GET", "/api/sessions/{id}/recording",
+       "Every step since the last reset (JSON, or CSV with ?format=csv or Accept: text/csv)", "", "SessionRecording",
+       200, kJson, false, get_session_recording, true},
   };
   return routes;
 }

@@ -9,6 +9,7 @@
 
 #include "http_util.hpp"
 #include "json_fields.hpp"
+#include "recording_codec.hpp"
 #include "route_table.hpp"
 #include "session.hpp"
 #include "session_codec.hpp"
@@ -126,6 +127,18 @@ void post_session_command(const httplib::Request& req, httplib::Response& res, R
 
 void get_session_events(const httplib::Request& req, httplib::Response& res, RouteContext& c) {
   serve_events(res, session_at(req, c.sessions), last_event_id(req), c.streams);
+}
+
+void get_session_recording(const httplib::Request& req, httplib::Response& res, RouteContext& c) {
+  const bool csv = wants_csv(req);
+  const RunRecording recording = session_at(req, c.sessions)->recording();
+  // CSV has no room for them: the run's length and whether it was cut are headers too.
+  res.set_header("X-Recording-Total-Steps", std::to_string(recording.total));
+  res.set_header("X-Recording-Truncated", recording.truncated() ? "true" : "false");
+  if (csv)
+    res.set_content(recording_to_csv(recording), "text/csv; charset=utf-8");
+  else
+    res.set_content(recording_to_json(recording), "application/json");
 }
 
 }  // namespace quadlab::server

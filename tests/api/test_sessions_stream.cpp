@@ -206,6 +206,29 @@ TEST_F(SessionStreamTest, LastEventIdResumesWithoutDuplicates) {
   for (const json& s : resumed) EXPECT_TRUE(ns.insert(s["n"].get<int>()).second);
 }
 
+// A page that subscribes a while after POST (the first page always does, by a few frames) still
+// gets every step of the run: the stream starts with the run's history from step 0, then goes live.
+// After a reset the history is the new run's only.
+TEST_F(SessionStreamTest, ALateStreamStartsAtStepZeroOfTheRun) {
+  const std::string id = start();
+  std::this_thread::sleep_for(300ms);  // ~30 steps nobody watched
+  const auto contiguous_from_zero = [&](const char* when) {
+    SseReader stream(server_, events_path(id));
+    ASSERT_TRUE(stream.wait_for([](const SseReader::Events& evs) { return steps_of(evs).size() >= 40; })) << when;
+    const SseReader::Events events = stream.events();
+    stream.stop();
+    const std::vector<json> all = steps_of(events);
+    EXPECT_EQ(all.front()["n"].get<int>(), 0) << when;
+    for (std::size_t i = 1; i < all.size(); ++i)
+      ASSERT_EQ(all[i]["n"].get<int>(), all[i - 1]["n"].get<int>() + 1) << when << " at " << i;
+    EXPECT_EQ(of(events, "frame").front().json()["dropped"], 0) << when;
+  };
+  contiguous_from_zero("after the start");
+  ASSERT_EQ(command(cli_, id, {{"action", "reset"}})->status, 200);
+  std::this_thread::sleep_for(300ms);
+  contiguous_from_zero("after a reset");
+}
+
 TEST_F(SessionStreamTest, StatusFollowsPauseAndResume) {
   const std::string id = start();
   SseReader stream(server_, events_path(id));

@@ -112,6 +112,9 @@ describe('OpenAPI document against real responses', () => {
     for (const action of ['pause', 'step', 'resume', 'reset']) await call('POST', `${path}/commands`, { body: { action } });
     await call('POST', `${path}/commands`, { body: { action: 'push', impulse: [0.1, 0.2, 0] } });
     await call('POST', `${path}/commands`, { body: { action: 'fly' } });
+    await call('GET', `${path}/recording`);
+    await call('GET', `${path}/recording?format=csv`);
+    await call('GET', `${path}/recording?format=xml`);
     // The stream: its status and type, then the connection is dropped.
     const controller = new AbortController();
     const res = await fetch(`${server.url}${path}/events`, { signal: controller.signal });
@@ -125,6 +128,7 @@ describe('OpenAPI document against real responses', () => {
     await call('DELETE', path);
     await call('PATCH', path, { body: { speed: 2 } });
     await call('POST', `${path}/commands`, { body: { action: 'pause' } });
+    await call('GET', `${path}/recording`);
     await call('POST', '/api/sessions', { body: { spec: { controller: { R: [1, 0] } } } });
   });
 
