@@ -5,10 +5,24 @@
 #include <exception>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <thread>
+
+#include <sys/resource.h>
+#include <unistd.h>
 #include <vector>
 
 namespace quadlab::server {
+
+namespace {
+
+// Linux keeps a niceness per thread: PRIO_PROCESS with a thread id changes only that thread.
+// Raising one's own niceness needs no privilege; a failure just leaves the thread as it was.
+void lower_this_thread(int nice) {
+  if (nice > 0) ::setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), ::getpriority(PRIO_PROCESS, 0) + nice);
+}
+
+}  // namespace
 
 long long run_sweep_pool(const Sweep& sweep, RunRange range, const SweepPoolOptions& options,
                          const std::function<void(long long, const SweepRow&)>& on_row,
@@ -29,13 +43,18 @@ long long run_sweep_pool(const Sweep& sweep, RunRange range, const SweepPoolOpti
   std::map<long long, std::vector<SweepRow>> pending;  // finished chunks by first run, not yet delivered
   long long delivered = range.begin;                    // the next run to hand to on_row
 
-  const auto stop = [&] {
+  const std::function<bool()> stop = [&] {
     return failed.load(std::memory_order_relaxed) ||
            (options.cancel && options.cancel->load(std::memory_order_relaxed));
   };
   const auto worker = [&] {
+    lower_this_thread(options.worker_nice);
     PlanCache cache;
     std::vector<SweepRow> rows;
+    std::optional<SolveGate::BatchTurn> turn;  // released before the worker counts itself out
+    if (options.gate) turn.emplace(*options.gate);
+    // Asked before each run: stop, or wait for (and hold) a turn in the gate.
+    const std::function<bool()> stop_or_wait = [&] { return stop() || (turn && !turn->before_run(stop)); };
     try {
       for (;;) {
         const long long begin = next.fetch_add(chunk);
@@ -45,7 +64,7 @@ long long run_sweep_pool(const Sweep& sweep, RunRange range, const SweepPoolOpti
         run_sweep_range(sweep, part, cache, [&](long long, const SweepRow& row) {
           rows.push_back(row);
           done.fetch_add(1, std::memory_order_relaxed);
-        }, stop);
+        }, stop_or_wait);
         const std::lock_guard lock(mutex);
         pending.emplace(begin, rows);
         // Deliver every chunk that is now contiguous with what went out; a cut-short chunk (cancel)
@@ -66,6 +85,7 @@ long long run_sweep_pool(const Sweep& sweep, RunRange range, const SweepPoolOpti
       if (!error) error = std::current_exception();
       failed = true;
     }
+    turn.reset();
     const std::lock_guard lock(mutex);
     if (--running == 0) finished.notify_all();
   };

@@ -6,6 +6,7 @@
 #include <functional>
 
 #include "quadlab/sweep.hpp"
+#include "solve_gate.hpp"
 
 namespace quadlab::server {
 
@@ -20,6 +21,10 @@ struct SweepPoolOptions {
   int jobs = 0;  // threads; 0: std::thread::hardware_concurrency()
   std::chrono::milliseconds progress_every{250};  // on_progress at least this often while running
   const std::atomic<bool>* cancel = nullptr;      // set: workers stop before their next run
+  // Set: each worker holds one of the gate's batch slots per run and yields it at a run boundary
+  // to a waiting interactive request (solve_gate.hpp). Null (the CLI): the workers just run.
+  SolveGate* gate = nullptr;
+  int worker_nice = 0;  // > 0: each worker thread raises its niceness by this, so live sessions win the CPU
 };
 
 // Runs `range` of `sweep`. Workers take chunks of consecutive runs (each keeps its last cell's

@@ -91,4 +91,43 @@ TEST(SweepPool, AnExceptionInACallbackReachesTheCaller) {
   }), std::runtime_error);
 }
 
+// The gate shared with interactive solves: workers hold every slot while nobody waits, give one
+// to an interactive request within its wait (a full gate of interactive slots still refuses at
+// once), and take it back when the request is done.
+TEST(SweepPool, WorkersYieldTheirGateSlotsToInteractiveRequests) {
+  using quadlab::server::SolveGate;
+  SolveGate gate(2);
+  {
+    const SolveGate::Slot a(gate), b(gate);
+    const auto t0 = std::chrono::steady_clock::now();
+    const SolveGate::Slot c(gate);
+    EXPECT_FALSE(c.ok());
+    EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(50));
+  }
+  const Sweep sw = sweep(1, 100000, 1000);
+  std::atomic<bool> cancel{false};
+  std::atomic<long long> rows{0};
+  SweepPoolOptions options;
+  options.jobs = 2;
+  options.cancel = &cancel;
+  options.gate = &gate;
+  options.worker_nice = 5;
+  std::thread pool([&] { run_sweep_pool(sw, {0, sw.runs()}, options, [&](long long, const SweepRow&) { ++rows; }); });
+  const auto wait_until = [](auto pred) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+    while (!pred() && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return pred();
+  };
+  EXPECT_TRUE(wait_until([&] { return gate.batch() == 2; }));
+  {
+    const SolveGate::Slot interactive(gate);
+    EXPECT_TRUE(interactive.ok());
+  }
+  EXPECT_TRUE(wait_until([&] { return gate.batch() == 2; }));
+  cancel = true;
+  pool.join();
+  EXPECT_EQ(gate.running(), 0);
+  EXPECT_GT(rows.load(), 0);
+}
+
 }  // namespace
