@@ -6,8 +6,9 @@ add_library(quadlab_codec STATIC
   solve_bodies.cpp
   spec_codec.cpp
   spec_validate.cpp
-  sweep_codec.cpp)
+  sweep_codec.cpp
+  sweep_view_codec.cpp)
 target_include_directories(quadlab_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(quadlab_codec PUBLIC quadlab_session nlohmann_json::nlohmann_json)
+target_link_libraries(quadlab_codec PUBLIC quadlab_sweep nlohmann_json::nlohmann_json)
 # nlohmann/json is the slow header to parse: precompiled for this layer and the ones above.
 target_precompile_headers(quadlab_codec PUBLIC <Eigen/Core> <nlohmann/json.hpp>)

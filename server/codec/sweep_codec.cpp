@@ -260,17 +260,21 @@ std::string row_to_csv(const SweepRow& r) {
   return out;
 }
 
+json cell_aggregate_to_json(const CellAggregate& c) {
+  json cell = {{"cell", c.cell}, {"runs", c.runs}, {"lost", c.lost}, {"successes", c.successes},
+               {"success_rate", c.success_rate}};
+  for (int m = 0; m < kSweepMetrics; ++m) {
+    const auto metric = static_cast<SweepMetric>(m);
+    cell[std::string(name_of(metric))] = summary_to_json(c[metric]);
+  }
+  return cell;
+}
+
 json aggregates_to_json(const std::vector<CellAggregate>& cells) {
   json list = json::array();
   long long runs = 0;
   for (const CellAggregate& c : cells) {
-    json cell = {{"cell", c.cell}, {"runs", c.runs}, {"lost", c.lost}, {"successes", c.successes},
-                 {"success_rate", c.success_rate}};
-    for (int m = 0; m < kSweepMetrics; ++m) {
-      const auto metric = static_cast<SweepMetric>(m);
-      cell[std::string(name_of(metric))] = summary_to_json(c[metric]);
-    }
-    list.push_back(std::move(cell));
+    list.push_back(cell_aggregate_to_json(c));
     runs += c.runs;
   }
   return {{"runs", runs}, {"cells", list}};

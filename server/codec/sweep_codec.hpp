@@ -54,5 +54,7 @@ std::string row_to_csv(const SweepRow& row);
 // {"runs": R, "cells": [{"cell", "runs", "lost", "successes", "success_rate",
 //   "cost": {"mean", "p50", "p95", "max"}, "max_position_error": {...}, ...}, ...]}
 nlohmann::json aggregates_to_json(const std::vector<CellAggregate>& cells);
+// One cell of that list.
+nlohmann::json cell_aggregate_to_json(const CellAggregate& cell);
 
 }  // namespace quadlab::server

@@ -10,6 +10,8 @@ add_library(quadlab_http STATIC
   session_routes.cpp
   sse.cpp
   static_files.cpp
+  sweep_routes.cpp
+  sweep_streams.cpp
   version.cpp
   waiting_room.cpp)
 target_include_directories(quadlab_http PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -14,6 +14,7 @@
 #include "solve_gate.hpp"
 #include "sse.hpp"
 #include "static_files.hpp"
+#include "sweep_codec.hpp"
 
 namespace quadlab::server {
 
@@ -122,6 +123,17 @@ int worker_count(const AppConfig& c) {
   return std::max<int>(c.threads, static_cast<int>(c.sessions.max_sessions) + c.rest_workers);
 }
 
+SweepManagerConfig sweep_config(const AppConfig& c, SolveGate& gate) {
+  SweepManagerConfig s;
+  s.dir = c.sweep_dir;
+  s.max_kept = c.max_sweeps;
+  s.max_running = c.max_running_sweeps;
+  s.jobs = c.sweep_jobs;
+  s.gate = &gate;
+  s.encode_row = row_to_json_line;  // the rows file is the CLI's JSON lines; CSV is made when served
+  return s;
+}
+
 }  // namespace
 
 App::App(AppConfig config)
@@ -130,8 +142,9 @@ App::App(AppConfig config)
       solves_(std::make_unique<SolveGate>(
           config_.max_solves > 0 ? config_.max_solves : int(std::max(2u, std::thread::hardware_concurrency())))),
       streams_(std::make_unique<StreamGate>(worker_count(config_) - config_.rest_workers, config_.streams_per_session)),
+      sweeps_(std::make_unique<SweepManager>(sweep_config(config_, *solves_))),
       http_(worker_count(config_), config_.connections),
-      routes_{sessions_, *solves_, *streams_} {
+      routes_{sessions_, *solves_, *streams_, *sweeps_} {
   install_handlers();
   register_api_routes(http_, routes_);
   register_static_routes(http_, config_.web_root);  // last: its pattern takes every non-/api GET

@@ -8,6 +8,7 @@
 #include "guarded_server.hpp"
 #include "route_context.hpp"
 #include "session_manager.hpp"
+#include "sweep_manager.hpp"
 
 namespace quadlab::server {
 
@@ -23,6 +24,12 @@ struct AppConfig {
   ConnectionLimits connections;  // caps and deadlines of the connection layer (guarded_server.hpp)
   bool log_requests = true;  // one line per request on stderr: method, path, status, ms
   int max_solves = 0;        // concurrent POST /api/runs solves before 429; 0 = hardware threads
+  // Sweeps (docs/API.md, "Sweeps"). Their rows go to a folder of this server's own, made under
+  // sweep_dir (empty: the system's temp folder) and removed at shutdown.
+  std::string sweep_dir;
+  int max_sweeps = 8;          // kept in all (finished ones evicted oldest first); beyond, 429
+  int max_running_sweeps = 1;  // running at once; the others are "queued"
+  int sweep_jobs = 0;          // worker threads of a running sweep; 0 = hardware threads
 };
 
 class App {
@@ -36,6 +43,7 @@ class App {
   SessionManager& sessions() { return sessions_; }
   StreamGate& streams() { return *streams_; }
   SolveGate& solves() { return *solves_; }
+  SweepManager& sweeps() { return *sweeps_; }
   const AppConfig& config() const { return config_; }
 
  private:
@@ -45,6 +53,7 @@ class App {
   SessionManager sessions_;             // declared before http_: handlers use it until http_ is gone
   std::unique_ptr<SolveGate> solves_;
   std::unique_ptr<StreamGate> streams_;
+  std::unique_ptr<SweepManager> sweeps_;  // after solves_: its workers hold the gate's slots
   GuardedServer http_;
   RouteContext routes_;
 };

@@ -29,6 +29,16 @@ ApiError too_large() {
 
 }  // namespace
 
+bool wants_csv(const httplib::Request& req) {
+  if (req.has_param("format")) {
+    const std::string format = req.get_param_value("format");
+    if (format == "csv") return true;
+    if (format != "json") throw invalid_field("format", "must be json or csv");
+    return false;
+  }
+  return req.get_header_value("Accept").find("text/csv") != std::string::npos;
+}
+
 json read_json_body(const httplib::Request& req) {
   if (req.body.size() > kMaxBodyBytes) throw too_large();
   if (req.body.find_first_not_of(" \t\r\n") == std::string::npos) return json::object();

@@ -9,6 +9,8 @@
 #include "quadlab/scenarios.hpp"
 #include "session_types.hpp"
 #include "spec_codec.hpp"
+#include "sweep_codec.hpp"
+#include "sweep_job.hpp"
 
 namespace quadlab::server {
 
@@ -145,7 +147,49 @@ constexpr const char* kSchemas = R"json({
     "last_solve": {"type": "object", "nullable": true, "properties": {"status": {"type": "string"},
       "iterations": {"type": "integer"}, "solve_ms": {"type": "number"}, "cost": {"type": "number"}}}}},
   "SessionCreated": {"allOf": [{"$ref": "#/components/schemas/SessionView"}, {"type": "object",
-    "properties": {"events_url": {"type": "string"}}}]}
+    "properties": {"events_url": {"type": "string"}}}]},
+  "SweepRequest": {"type": "object", "additionalProperties": false, "required": ["base", "seeds"],
+    "description": "The document `quadlab sweep FILE` reads: cells are the grid's combinations, each flown once per seed",
+    "properties": {
+      "base": {"$ref": "#/components/schemas/SpecPatch"},
+      "grid": {"type": "object", "description": "spec path (controller.R, model.mass, controller.Q[0]) → the values it takes",
+        "additionalProperties": {"type": "array", "minItems": 1}},
+      "seeds": {"oneOf": [{"type": "integer", "minimum": 1}, {"type": "array", "minItems": 1, "uniqueItems": true,
+        "items": {"type": "integer", "minimum": 0}}], "description": "a count n (seeds 1..n) or the list of disturbance seeds"},
+      "success_tolerance": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
+      "lost_distance": {"type": "number", "exclusiveMinimum": true, "minimum": 0}}},
+  "SweepState": {"type": "string"},
+  "SweepCreated": {"type": "object", "required": ["id", "state", "runs", "cells", "url", "events_url", "rows_url"],
+    "properties": {"id": {"type": "string"}, "state": {"$ref": "#/components/schemas/SweepState"},
+      "runs": {"type": "integer"}, "cells": {"type": "integer"}, "url": {"type": "string"},
+      "events_url": {"type": "string"}, "rows_url": {"type": "string"}}},
+  "SweepSummary": {"type": "object", "required": ["mean", "p50", "p95", "max"], "description": "null: +∞ (a run blew up)",
+    "properties": {"mean": {"type": "number", "nullable": true}, "p50": {"type": "number", "nullable": true},
+      "p95": {"type": "number", "nullable": true}, "max": {"type": "number", "nullable": true}}},
+  "SweepCell": {"type": "object", "required": ["cell", "runs", "lost", "successes", "success_rate", "values"],
+    "properties": {"cell": {"type": "integer"}, "runs": {"type": "integer"}, "lost": {"type": "integer"},
+      "successes": {"type": "integer"}, "success_rate": {"type": "number"},
+      "values": {"type": "object", "description": "the cell's value on each axis: {path: value}"}}},
+  "SweepAggregates": {"type": "object", "required": ["runs", "cells"], "properties": {"runs": {"type": "integer"},
+    "cells": {"type": "array", "items": {"$ref": "#/components/schemas/SweepCell"}}}},
+  "SweepView": {"type": "object", "required": ["id", "state", "done", "total", "elapsed_s", "eta_s", "axes", "aggregates"],
+    "properties": {"id": {"type": "string"}, "state": {"$ref": "#/components/schemas/SweepState"},
+      "done": {"type": "integer", "description": "rows delivered, in run order"}, "total": {"type": "integer"},
+      "elapsed_s": {"type": "number"}, "eta_s": {"type": "number"},
+      "axes": {"type": "array", "items": {"type": "object", "required": ["path", "values"],
+        "properties": {"path": {"type": "string"}, "values": {"type": "array"}}}},
+      "aggregates": {"$ref": "#/components/schemas/SweepAggregates"},
+      "error": {"type": "string", "description": "failed only"}}},
+  "SweepRow": {"type": "object", "description": "one run; null metrics are +∞",
+    "required": ["cell", "seed", "cost", "max_position_error", "rms_position_error", "max_abs_u", "saturated_steps",
+      "final_error", "lost", "success", "status", "iterations"],
+    "properties": {"cell": {"type": "integer"}, "seed": {"type": "integer"},
+      "cost": {"type": "number", "nullable": true}, "max_position_error": {"type": "number", "nullable": true},
+      "rms_position_error": {"type": "number", "nullable": true}, "max_abs_u": {"type": "number", "nullable": true},
+      "saturated_steps": {"type": "integer"}, "final_error": {"type": "number", "nullable": true},
+      "lost": {"type": "boolean"}, "success": {"type": "boolean"}, "status": {"type": "string"},
+      "iterations": {"type": "integer"}}},
+  "SweepRows": {"type": "array", "items": {"$ref": "#/components/schemas/SweepRow"}}
 })json";
 
 template <class E>
@@ -176,6 +220,14 @@ void fill_from_code(nlohmann::json& s) {
   prop("SessionView", "status")["enum"] = names<SessionState>();
   prop("SessionView", "tracking")["enum"] = names<Tracking>();
   s["SessionView"]["properties"]["last_solve"]["properties"]["status"]["enum"] = names<SolveStatus>();
+  s["SweepState"]["enum"] = names<SweepState>();
+  prop("SweepRow", "status")["enum"] = names<SolveStatus>();
+  for (std::string_view metric : names_of<SweepMetric>()) {
+    prop("SweepCell", std::string(metric).c_str()) = {{"$ref", "#/components/schemas/SweepSummary"}};
+    s["SweepCell"]["required"].push_back(std::string(metric));
+  }
+  prop("SweepRequest", "seeds")["oneOf"][0]["maximum"] = kMaxSweepSeeds;
+  prop("SweepRequest", "seeds")["oneOf"][1]["maxItems"] = kMaxSweepSeeds;
   s["Speed"]["minimum"] = kMinSpeed;
   s["Speed"]["maximum"] = kMaxSpeed;
 }

@@ -14,21 +14,6 @@ namespace quadlab::server {
 
 using nlohmann::json;
 
-namespace {
-
-// CSV when asked by ?format=csv or by an Accept header that names text/csv.
-bool wants_csv(const httplib::Request& req) {
-  if (req.has_param("format")) {
-    const std::string format = req.get_param_value("format");
-    if (format == "csv") return true;
-    if (format != "json") throw invalid_field("format", "must be json or csv");
-    return false;
-  }
-  return req.get_header_value("Accept").find("text/csv") != std::string::npos;
-}
-
-}  // namespace
-
 void get_health(const httplib::Request&, httplib::Response& res, RouteContext& c) {
   send_json(res, {{"status", "ok"}, {"version", version()}, {"sessions", c.sessions.size()}});
 }

@@ -8,11 +8,13 @@ namespace quadlab::server {
 class SessionManager;
 class SolveGate;
 class StreamGate;
+class SweepManager;
 
 struct RouteContext {
   SessionManager& sessions;
   SolveGate& solves;
   StreamGate& streams;
+  SweepManager& sweeps;
 };
 
 // Throws ApiError for the error shape; App wraps every handler in guarded().

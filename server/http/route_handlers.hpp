@@ -1,6 +1,6 @@
 #pragma once
 // The handlers the route table names, one per route: the stateless REST ones (rest_routes.cpp)
-// and the live-session ones (session_routes.cpp). Their paths are in the route table only.
+// the live-session ones (session_routes.cpp) and the sweep ones (sweep_routes.cpp). Their paths are in the route table only.
 #include "route_context.hpp"
 
 namespace quadlab::server {
@@ -9,5 +9,7 @@ namespace quadlab::server {
 RouteFunction get_health, get_scenarios, get_scenario, post_runs, post_linearize, post_lqr, get_openapi;
 // Live sessions: create, view, edit, delete, commands, events.
 RouteFunction post_session, get_session, patch_session, delete_session, post_session_command, get_session_events;
+// Sweeps: start, view, cancel and forget, events, rows.
+RouteFunction post_sweep, get_sweep, delete_sweep, get_sweep_events, get_sweep_rows;
 
 }  // namespace quadlab::server

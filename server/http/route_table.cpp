@@ -49,6 +49,16 @@ const std::vector<Route>& api_routes() {
        200, kJson, false, post_session_command},
       {"GET", "/api/sessions/{id}/events", "Server-sent events: frame, plan, solver, status, error", "", "", 200,
        kEvents, false, get_session_events},
+      {"POST", "/api/sweeps", "Start a Monte-Carlo sweep in the background (the `quadlab sweep` document)",
+       "SweepRequest", "SweepCreated", 202, kJson, kBounded, post_sweep},
+      {"GET", "/api/sweeps/{id}", "A sweep's state, progress and the aggregates of its finished cells", "",
+       "SweepView", 200, kJson, false, get_sweep},
+      {"DELETE", "/api/sweeps/{id}", "Cancel a sweep and forget it and its rows", "", "", 204, "", false,
+       delete_sweep},
+      {"GET", "/api/sweeps/{id}/events", "Server-sent events: progress, cell, end", "", "", 200, kEvents, false,
+       get_sweep_events},
+      {"GET", "/api/sweeps/{id}/rows", "Every row so far, in run order (JSON, or CSV with ?format=csv or Accept: text/csv)",
+       "", "SweepRows", 200, kJson, false, get_sweep_rows, true},
   };
   return routes;
 }

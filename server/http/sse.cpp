@@ -19,20 +19,6 @@ constexpr auto kFrameInterval = std::chrono::microseconds(1'000'000 / kMaxFrames
 constexpr auto kStatusInterval = std::chrono::seconds(1);   // status at least this often
 constexpr auto kHeartbeatInterval = std::chrono::seconds(15);  // a comment, for proxies that time out idle-looking streams
 
-void append_event(std::string& out, const char* event, const std::string& data, const std::string* id = nullptr) {
-  out += "event: ";
-  out += event;
-  out += '\n';
-  if (id != nullptr) {
-    out += "id: ";
-    out += *id;
-    out += '\n';
-  }
-  out += "data: ";
-  out += data;  // single-line JSON: no newline to split into several data: lines
-  out += "\n\n";
-}
-
 class EventStream {
  public:
   // Takes over the place `gate` gave this stream.
@@ -93,8 +79,22 @@ class EventStream {
 
 }  // namespace
 
-bool StreamGate::enter(const Session& session) {
-  if (session.streams() >= max_per_session_) return false;
+void append_event(std::string& out, const char* event, const std::string& data, const std::string* id) {
+  out += "event: ";
+  out += event;
+  out += '\n';
+  if (id != nullptr) {
+    out += "id: ";
+    out += *id;
+    out += '\n';
+  }
+  out += "data: ";
+  out += data;  // single-line JSON: no newline to split into several data: lines
+  out += "\n\n";
+}
+
+bool StreamGate::enter(int target_streams) {
+  if (target_streams >= max_per_session_) return false;
   int n = open_.load();
   while (n < max_total_)
     if (open_.compare_exchange_weak(n, n + 1)) return true;

@@ -12,17 +12,19 @@ namespace quadlab::server {
 
 inline constexpr int kMaxFramesPerSecond = 60;
 
-// Caps on open event streams. Each holds a worker thread while open, so the total stays below the
+// Caps on open event streams, per target (a session or a sweep) and in all. Each holds a worker thread while open, so the total stays below the
 // worker count and REST calls are always answered (docs/API.md, "Limits").
 class StreamGate {
  public:
-  StreamGate(int max_total, int max_per_session) : max_total_(max_total), max_per_session_(max_per_session) {}
+  StreamGate(int max_total, int max_per_target) : max_total_(max_total), max_per_session_(max_per_target) {}
   int max_total() const { return max_total_; }
   int max_per_session() const { return max_per_session_; }
   int open() const { return open_.load(); }
 
   // Takes one place for a stream of `session`; false when a cap is reached.
-  bool enter(const Session& session);
+  bool enter(const Session& session) { return enter(session.streams()); }
+  // The same for any target (a session, a sweep) that has `target_streams` open already.
+  bool enter(int target_streams);
   void leave() { open_.fetch_sub(1); }
 
  private:
@@ -30,6 +32,9 @@ class StreamGate {
   const int max_per_session_;
   std::atomic<int> open_{0};
 };
+
+// Appends one event ("event:", "id:" when given, "data:" and the blank line); `data` is one line.
+void append_event(std::string& out, const char* event, const std::string& data, const std::string* id = nullptr);
 
 // Makes `res` stream `session`'s events, resuming after the frame id `last_event_id` when given.
 // The stream holds the session alive and counts as one of its open streams until it ends. Throws
