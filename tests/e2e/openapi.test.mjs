@@ -128,6 +128,27 @@ describe('OpenAPI document against real responses', () => {
     await call('POST', '/api/sessions', { body: { spec: { controller: { R: [1, 0] } } } });
   });
 
+  test('the sweep routes, success and error bodies', async () => {
+    const doc = { base: { scenario: 'hover', horizon: 50, disturbance: { enabled: true } }, grid: { 'model.mass': [0.5, 1] }, seeds: 3 };
+    const created = (await call('POST', '/api/sweeps', { body: doc })).body;
+    const path = `/api/sweeps/${created.id}`;
+    for (let i = 0; i < 500 && (await call('GET', path)).body.state !== 'done'; ++i) await new Promise((r) => setTimeout(r, 20));
+    await call('GET', `${path}/rows`);
+    await call('GET', `${path}/rows?format=csv`);
+    await call('GET', `${path}/rows?format=xml`);
+    // A finished sweep's stream sends its cells and the end, then closes by itself.
+    const res = await fetch(`${server.url}${path}/events`);
+    assert.equal(res.status, 200);
+    assert.ok(operationOf('GET', `${path}/events`).op.responses['200'].content[res.headers.get('content-type').split(';')[0]]);
+    assert.match(await res.text(), /event: end/);
+    exercised.add('get /api/sweeps/{id}/events');
+    await call('POST', '/api/sweeps', { body: { base: {}, seeds: 0 } });
+    await call('DELETE', path);
+    await call('GET', path);
+    await call('DELETE', path);
+    await call('GET', `${path}/rows`);
+  });
+
   test('request schemas refuse what the server refuses', async () => {
     const ids = [];
     for (const speed of [0.05, 0.1, 1, 10, 11, 50, 'fast']) {
@@ -145,6 +166,13 @@ describe('OpenAPI document against real responses', () => {
     await agree('POST', '/api/runs', { controller: { mpc: { replan_every: 0 } } });
     await agree('POST', '/api/runs', { controller: { mpc: { delay: 1 } } });
     await agree('POST', '/api/linearize', { z: [0, 0, 0] });
+    const sweeps = [];
+    for (const body of [{ base: {}, seeds: 2 }, { base: {}, seeds: 0 }, { base: {}, seeds: [4, 4] }, { seeds: 2 },
+      { base: {}, seeds: 2, bogus: 1 }, { base: { horizon: 0 }, seeds: 2 }, { base: { horizon: 20 }, seeds: [1, 5], success_tolerance: 0 }]) {
+      const answer = await agree('POST', '/api/sweeps', body);
+      if (answer?.id) sweeps.push(answer.id);
+    }
+    for (const id of sweeps) await call('DELETE', `/api/sweeps/${id}`);
     for (const id of ids) await call('DELETE', `/api/sessions/${id}`);
   });
 
