@@ -2,7 +2,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import {
-  INFINITE_COLOUR, axesOf, cellAt, cellIndices, cellPatch, cellRows, cellValues, colourOf, domain, figure,
+  INFINITE_COLOUR, axesOf, cellAt, cellIndices, cellPatch, cellRows, cellValues, colourOf, defaultRange, domain, figure,
   histogram, matrix, palette, parsePath, progressText, runOverrides, scaleOf, short, sizeOf, spaced, sweepDocument,
 } from '../../web/src/sweep_grid.js';
 import { deepFreeze } from './freeze.mjs';
@@ -73,6 +73,16 @@ test('a cell and seed flown live: base, the cell values over the base\'s arrays,
     disturbance: { enabled: true, seed: 7 },
     model: { mass: 1 },
   });
+});
+
+test('a first range around the spec\'s value: ÷10…×10 for weights, ±50 % otherwise', () => {
+  const spec = deepFreeze({ controller: { R: [2, 1] }, model: { mass: 0.6 }, disturbance: { period_steps: 100, magnitude: 0 } });
+  assert.deepEqual(defaultRange('controller.R[0]', spec), { from: 0.2, to: 20, spacing: 'log' });
+  assert.deepEqual(defaultRange('model.mass', spec), { from: 0.3, to: 0.9, spacing: 'linear' });
+  assert.deepEqual(defaultRange('disturbance.period_steps', spec), { from: 50, to: 150, spacing: 'linear' });
+  // No positive value to centre on: the parameter's own range.
+  assert.deepEqual(defaultRange('disturbance.magnitude', spec), { from: 0.5, to: 3, spacing: 'linear' });
+  assert.deepEqual(defaultRange('controller.Q[0]', spec), { from: 0.1, to: 100, spacing: 'log' });
 });
 
 const aggregate = (cell, p50, extra = {}) => ({

@@ -53,6 +53,13 @@ export const command = (id, action, impulse) =>
 // keepalive lets the DELETE outlive the page when it is sent from `pagehide`.
 export const deleteSession = (id) => request('DELETE', session(id), undefined, { keepalive: true });
 
+// Sweeps (docs/API.md "Sweeps"): created, polled for progress, their rows fetched, cancelled.
+const sweep = (id) => `/api/sweeps/${encodeURIComponent(id)}`;
+export const createSweep = (doc) => request('POST', '/api/sweeps', doc);
+export const getSweep = (id) => request('GET', sweep(id));
+export const sweepRows = (id) => request('GET', `${sweep(id)}/rows?format=json`);
+export const cancelSweep = (id) => request('DELETE', sweep(id), undefined, { keepalive: true });
+
 const EVENTS = ['frame', 'plan', 'solver', 'status'];
 
 /**

@@ -19,6 +19,7 @@ import * as gui from './gui.js';
 import * as status from './status.js';
 import { copyLink, linkedStart, readUrlState, writeUrlState } from './url.js';
 import { exportRun } from './export.js';
+import * as sweepPanel from './sweep_panel.js';
 
 const log = new RunLog();
 let app = createApp();
@@ -128,6 +129,23 @@ async function start(scenario, overrides, speed) {
   writeUrlState(app);
 }
 
+// The Sweep tab takes the charts' place; a cell + seed opens as a new live session.
+function initSweep() {
+  const tab = document.querySelector('#tab-sweep');
+  const [charts, panel] = ['#charts', '#sweep'].map((s) => document.querySelector(s));
+  sweepPanel.init(panel, {
+    base: () => ({ scenario: app.scenario, overrides: app.overrides, spec: app.spec, speed: app.speed }),
+    open: (scenario, overrides) => start(scenario, overrides, app.speed),
+    toast: status.toast,
+  });
+  tab.addEventListener('click', () => {
+    const on = tab.getAttribute('aria-pressed') !== 'true';
+    tab.setAttribute('aria-pressed', String(on));
+    [charts.hidden, panel.hidden] = [on, !on];
+    if (on) sweepPanel.shown();
+  });
+}
+
 async function main() {
   status.init(document);
   scene.init(document.querySelector('#scene'), {
@@ -158,7 +176,11 @@ async function main() {
     exportRun: (kind) => exportRun(kind, log, app),
     copyLink: async () => status.toast('info', await copyLink()),
   });
-  window.addEventListener('pagehide', () => session.stop());
+  initSweep();
+  window.addEventListener('pagehide', () => {
+    session.stop();
+    sweepPanel.stop();
+  });
   scene.sampleFps((fps) => { app = withMetrics(app, { fps }); });
 
   let wanted = { scenario: null, speed: 1, overrides: {} };
@@ -182,7 +204,7 @@ async function main() {
 window.__quadlab = {
   get app() { return app; },
   get sessionId() { return session.id; },
-  log, params: gui.params, worldToClient: scene.worldToClient, sceneStats: scene.stats, plotLengths: plots.lengths,
+  log, params: gui.params, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats, plotLengths: plots.lengths,
 };
 
 main();

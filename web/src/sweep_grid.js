@@ -26,6 +26,22 @@ export const STATS = ['p50', 'p95', 'mean', 'max'];
 const parameter = (path) => PARAMETERS.find((p) => p.path === path);
 const round = (v) => Number(v.toPrecision(4)); // short in the document, exact enough for a grid
 
+/** The value at `path` in `spec`, or undefined. */
+export const valueAt = (spec, path) => parsePath(path).reduce((node, key) => node?.[key], spec);
+
+/**
+ * A first range for a parameter around its value in the spec: ÷10…×10 for a log one, ±50 % for a
+ * linear one; the parameter's own default when the spec has no positive value there.
+ */
+export function defaultRange(path, spec) {
+  const p = parameter(path) ?? { from: 1, to: 10, spacing: 'linear' };
+  const v = valueAt(spec, path);
+  if (!(typeof v === 'number' && v > 0)) return { from: p.from, to: p.to, spacing: p.spacing };
+  const [from, to] = p.spacing === 'log' ? [v / 10, v * 10] : [v * 0.5, v * 1.5];
+  const fix = (x) => (p.integer ? Math.round(x) : round(x));
+  return { from: fix(from), to: fix(to), spacing: p.spacing };
+}
+
 /** `count` values from `from` to `to`, evenly spaced (or evenly in log10 for 'log'). */
 export function spaced(from, to, count, spacing = 'linear', integer = false) {
   if (!Number.isInteger(count) || count < 1) throw new Error(`the number of values must be a whole number ≥ 1 (got ${count})`);
