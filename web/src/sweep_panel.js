@@ -160,10 +160,10 @@ async function run() {
 
 async function poll(id) {
   clearTimeout(timer);
-  if (sweep?.id !== id) return;
+  if (sweep?.id !== id || sweep.gone) return;
   try {
     const view = await api.getSweep(id);
-    if (sweep?.id !== id) return;
+    if (sweep?.id !== id || sweep.gone) return;
     sweep.view = view;
     if (view.axes?.length) sweep.axes = view.axes;
     showProgress(view);
@@ -171,23 +171,34 @@ async function poll(id) {
     if (TERMINAL.has(view.state)) {
       el.cancel.disabled = true;
       await loadRows();
-      if (view.state === 'failed') handlers.toast('error', `The sweep failed: ${view.error?.message ?? 'see the server log'}`);
+      if (view.state === 'failed') handlers.toast('error', `The sweep failed: ${typeof view.error === 'string' ? view.error : view.error?.message ?? 'see the server log'}`);
       return;
     }
   } catch (err) {
+    if (sweep?.id !== id || sweep.gone) return; // cancelled meanwhile: the server forgot it
     handlers.toast('error', `Sweep progress: ${err.message}`);
     if (err.code === 'not_found') return;
   }
   timer = setTimeout(() => poll(id), POLL_MS);
 }
 
+// DELETE cancels the sweep and the server forgets it with its rows: what stays on screen is the
+// aggregates of the last poll.
 async function cancel() {
-  if (!sweep) return;
+  if (!sweep || TERMINAL.has(sweep.view?.state)) return;
+  const current = sweep;
   el.cancel.disabled = true;
+  clearTimeout(timer);
   try {
-    await api.cancelSweep(sweep.id);
+    await api.cancelSweep(current.id);
   } catch (err) {
     if (err.code !== 'not_found') handlers.toast('error', `Cancel: ${err.message}`);
+  }
+  current.view = { ...current.view, state: 'cancelled', eta_s: null };
+  current.gone = true;
+  if (sweep === current) {
+    showProgress(current.view);
+    showCell();
   }
 }
 
@@ -197,7 +208,7 @@ export function stop() {
 }
 
 async function loadRows() {
-  if (!sweep || (sweep.view?.done ?? 0) > MAX_ROWS) return;
+  if (!sweep || sweep.gone || (sweep.view?.done ?? 0) > MAX_ROWS) return;
   const id = sweep.id;
   try {
     const rows = await api.sweepRows(id);
@@ -293,7 +304,9 @@ function showCell() {
   const rate = agg ? ` · ${agg.successes}/${agg.runs} succeeded, ${agg.lost} lost` : '';
   el.cellTitle.textContent = `cell ${sweep.cell}: ${what}${rate}`;
   if (!sweep.rows) {
-    el.seedList.append(h('p', { textContent: sweep.view?.done > MAX_ROWS ? 'too many rows to fetch' : 'seeds after the sweep ends' }));
+    const why = sweep.gone ? 'the seeds went with the cancelled sweep'
+      : sweep.view?.done > MAX_ROWS ? 'too many rows to fetch' : 'seeds after the sweep ends';
+    el.seedList.append(h('p', { textContent: why }));
     return;
   }
   const rows = cellRows(sweep.rows, sweep.cell, metric);
