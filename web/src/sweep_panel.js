@@ -95,7 +95,9 @@ export function init(root, sweepHandlers) {
     const at = cellUnder(sweep?.layout, e.clientX - r.left, e.clientY - r.top);
     if (at) pick(cellAt(sweep.axes, sweep.axes.length === 2 ? at : [at[1]]));
   });
-  new ResizeObserver(() => draw()).observe(el.heat);
+  const resized = new ResizeObserver(() => draw());
+  resized.observe(el.heat);
+  resized.observe(el.band);
   showResults(false);
 }
 
