@@ -212,10 +212,12 @@ export function stop() {
 async function loadRows() {
   if (!sweep || sweep.gone || (sweep.view?.done ?? 0) > MAX_ROWS) return;
   const id = sweep.id;
+  const complete = TERMINAL.has(sweep.view?.state); // rows fetched while running are those so far
   try {
     const rows = await api.sweepRows(id);
     if (sweep?.id !== id) return;
     sweep.rows = rows;
+    sweep.rowsComplete = complete;
     showCell();
   } catch (err) {
     handlers.toast('error', `Sweep rows: ${err.message}`);
@@ -236,7 +238,7 @@ function showResults(on) {
 function pick(cell) {
   sweep.cell = cell;
   draw();
-  if (!sweep.rows && TERMINAL.has(sweep.view?.state)) loadRows();
+  if (!sweep.rowsComplete) loadRows();
   showCell();
 }
 
@@ -307,7 +309,7 @@ function showCell() {
   el.cellTitle.textContent = `cell ${sweep.cell}: ${what}${rate}`;
   if (!sweep.rows) {
     const why = sweep.gone ? 'the seeds went with the cancelled sweep'
-      : sweep.view?.done > MAX_ROWS ? 'too many rows to fetch' : 'seeds after the sweep ends';
+      : sweep.view?.done > MAX_ROWS ? 'too many rows to fetch' : 'loading the seeds…';
     el.seedList.append(h('p', { textContent: why }));
     return;
   }
