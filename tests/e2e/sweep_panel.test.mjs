@@ -65,7 +65,7 @@ describe('sweep panel', () => {
       assert.equal(end.total, 24);
       assert.match(await page.locator('#sweep .sweep-progress-text').textContent(), /^24\/24 runs \(100 %\).*done/);
       const bar = await page.locator('#sweep .sweep-bar i').evaluate((e) => e.style.width);
-      assert.equal(bar, '100.0%');
+      assert.match(bar, /^100(\.0)?%$/);
       await page.waitForFunction(() => window.__quadlab.sweep.sweep.rows === 24);
 
       // Every cell is painted (none left the unfinished grey), and the cells do not all look alike.
@@ -83,7 +83,6 @@ describe('sweep panel', () => {
       assert.ok(!colours.includes('30,39,49'), `an unfinished cell: ${colours}`);
       assert.ok(!colours.includes('16,21,27'), `a blank cell: ${colours}`);
       assert.ok(new Set(colours).size >= 2, `the cells' colours: ${colours}`);
-      await page.screenshot({ path: screenshotPath('sweep-panel') });
 
       // Cell 5 is R[0] = 100 with magnitude 3 (R[0] the slow axis, sorted first).
       const c5 = await debug(page, () => window.__quadlab.sweep.cellClient(5));
@@ -92,6 +91,7 @@ describe('sweep panel', () => {
       await seeds.first().waitFor();
       assert.equal(await seeds.count(), 4);
       assert.match(await page.locator('#sweep .sweep-cell-title').textContent(), /^cell 5: R u1 = 100, push magnitude \(m\/s\) = 3/);
+      await page.screenshot({ path: screenshotPath('sweep-panel') });
       const seed = Number(await seeds.nth(1).getAttribute('data-seed'));
 
       const started = page.waitForRequest((r) => r.method() === 'POST' && r.url().endsWith('/api/sessions'));

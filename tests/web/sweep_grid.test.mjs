@@ -2,7 +2,7 @@
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import {
-  INFINITE_COLOUR, axesOf, cellAt, cellIndices, cellPatch, cellRows, cellValues, colourOf, defaultRange, domain, figure,
+  INFINITE_COLOUR, autoLog, axesOf, cellAt, cellIndices, cellPatch, cellRows, cellValues, colourOf, defaultRange, domain, figure,
   histogram, matrix, palette, parsePath, progressText, runOverrides, scaleOf, short, sizeOf, spaced, sweepDocument,
 } from '../../web/src/sweep_grid.js';
 import { deepFreeze } from './freeze.mjs';
@@ -99,6 +99,14 @@ test('aggregates as a matrix: rows the first axis, columns the second; null is +
   assert.deepEqual(domain([[1, Infinity], [undefined, 0.5]]), [0.5, 1]);
   assert.deepEqual(domain([[0, 10, 100]], true), [10, 100]);
   assert.equal(domain([[Infinity]]), null);
+});
+
+test('log colour by default when the figures are positive and span 100× or more', () => {
+  assert.equal(autoLog([[0.165, 0.198], [0.337, 39200]]), true);
+  assert.equal(autoLog([[1, 99.9]]), false);
+  assert.equal(autoLog([[0, 1000]]), false); // 0 has no log
+  assert.equal(autoLog([[1, Infinity, undefined, 100]]), true); // only the finite ones count
+  assert.equal(autoLog([[5]]), false);
 });
 
 test('colour scale: ends of the palette, linear and log positions, +∞ red, unfinished none', () => {

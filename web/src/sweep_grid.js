@@ -166,6 +166,12 @@ export function domain(values, log = false) {
   return [Math.min(...ok), Math.max(...ok)];
 }
 
+/** Whether a log colour scale reads better: every finite figure positive, spanning 100× or more. */
+export function autoLog(values) {
+  const ok = values.flat().filter(Number.isFinite);
+  return ok.length > 1 && ok.every((v) => v > 0) && Math.max(...ok) >= 100 * Math.min(...ok);
+}
+
 // Viridis at nine stops: dark violet (low) → teal → yellow (high), readable on the dark page.
 const STOPS = [
   [68, 1, 84], [71, 44, 122], [59, 81, 139], [44, 113, 142], [33, 144, 141],

@@ -7,7 +7,7 @@
 import uPlot from 'uplot';
 import * as api from './api.js';
 import {
-  METRICS, PARAMETERS, STATS, axesOf, cellAt, cellIndices, cellRows, cellValues, defaultRange, figure, histogram,
+  METRICS, PARAMETERS, STATS, autoLog, axesOf, cellAt, cellIndices, cellRows, cellValues, defaultRange, figure, histogram,
   matrix, progressText, rowFigure, runOverrides, short, sizeOf, sweepDocument,
 } from './sweep_grid.js';
 import { cellCentre, cellUnder, drawHeatmap, drawHistogram } from './sweep_draw.js';
@@ -69,7 +69,7 @@ export function init(root, sweepHandlers) {
   el.progress = h('div', { className: 'sweep-progress' }, h('div', { className: 'sweep-bar' }, el.bar), el.progressText);
   el.metric = select(METRICS.map((m) => [m, m]), 'max_position_error');
   el.stat = select(STATS.map((s) => [s, s]), 'p95');
-  el.log = h('input', { type: 'checkbox' });
+  el.log = select([['auto', 'auto'], ['linear', 'linear'], ['log', 'log']], 'auto');
   el.heat = h('canvas', { className: 'sweep-heat' });
   el.band = h('div', { className: 'sweep-band' });
   el.hist = h('canvas', { className: 'sweep-hist' });
@@ -80,7 +80,7 @@ export function init(root, sweepHandlers) {
       h('div', { className: 'sweep-axis' }, 'seeds', el.seeds, h('label', {}, el.pushes, 'pushes on'),
         el.run, el.cancel, el.size)),
     el.progress,
-    h('div', { className: 'sweep-view' }, 'metric', el.metric, el.stat, h('label', {}, el.log, 'log colour')),
+    h('div', { className: 'sweep-view' }, 'metric', el.metric, el.stat, 'colour', el.log),
     el.heat, el.band,
     h('div', { className: 'sweep-cell' }, el.cellTitle, h('div', { className: 'sweep-cell-body' }, el.hist, el.seedList)),
   );
@@ -257,7 +257,8 @@ function draw() {
     const z = matrix(axes, cells, metric, stat);
     const [rowAxis, colAxis] = axes.map((a) => ({ label: labelOf(a.path), values: a.values }));
     const selected = sweep.cell === null ? null : cellIndices(axes, sweep.cell);
-    sweep.layout = drawHeatmap(el.heat, { z, rowAxis, colAxis, log: el.log.checked, selected, title: `${name} over ${cells.length} of ${z.length * z[0].length} cells` });
+    const log = el.log.value === 'log' || (el.log.value === 'auto' && autoLog(z));
+    sweep.layout = drawHeatmap(el.heat, { z, rowAxis, colAxis, log, selected, title: `${name} over ${cells.length} of ${z.length * z[0].length} cells` });
   } else {
     drawBand(axes[0], cells, metric);
   }
