@@ -49,16 +49,6 @@ json read_json_body(const httplib::Request& req) {
   return parse_json(req.body);
 }
 
-bool wants_csv(const httplib::Request& req) {
-  if (req.has_param("format")) {
-    const std::string format = req.get_param_value("format");
-    if (format == "csv") return true;
-    if (format != "json") throw invalid_field("format", "must be json or csv");
-    return false;
-  }
-  return req.get_header_value("Accept").find("text/csv") != std::string::npos;
-}
-
 void send_json(httplib::Response& res, const json& body, int status) {
   res.status = status;
   // Replacement characters rather than an exception for invalid UTF-8 echoed from a request.

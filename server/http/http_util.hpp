@@ -24,10 +24,6 @@ nlohmann::json read_json_body(const httplib::Request& req);
 bool wants_csv(const httplib::Request& req);
 
 void send_json(httplib::Response& res, const nlohmann::json& body, int status = 200);
-
-// CSV when asked by ?format=csv or by an Accept header that names text/csv; ?format=json forces
-// JSON and any other format is a 422 on "format".
-bool wants_csv(const httplib::Request& req);
 void send_error(httplib::Response& res, const ApiError& error);
 
 // Register POST/PUT/PATCH/DELETE routes through this: it reads the body through httplib's
