@@ -248,14 +248,29 @@ describe('quadlab dashboard', () => {
     });
   });
 
-  test('a click in the scene pushes the vehicle toward the click', async () => {
+  test('a plain click or drag in the scene pushes nothing; shift+click pushes toward the click', async () => {
     await withPage('#scenario=hover', async (page) => {
+      const pushes = [];
+      page.on('request', (req) => {
+        if (req.url().endsWith('/commands') && req.postDataJSON()?.action === 'push') pushes.push(req);
+      });
       await sleep(500);
       const [x, , y] = (await lastState(page)).z;
       const target = await debug(page, ([wx, wy]) => window.__quadlab.worldToClient(wx, wy), [x + 1.5, y]);
+      await page.mouse.click(target.x, target.y); // e.g. to focus the page
+      await page.mouse.move(target.x, target.y + 40);
+      await page.mouse.down();
+      await page.mouse.move(target.x + 60, target.y + 40, { steps: 5 });
+      await page.mouse.up();
+      await sleep(500);
+      assert.equal(pushes.length, 0, 'a plain click or drag sent a push');
+      assert.match(await page.locator('.hint').textContent(), /shift\+click: push/);
+
       const pushed = page.waitForRequest((req) => req.url().endsWith('/commands') && req.postDataJSON()?.action === 'push');
       const from = (await lastState(page)).n;
+      await page.keyboard.down('Shift');
       await page.mouse.click(target.x, target.y);
+      await page.keyboard.up('Shift');
       const impulse = (await pushed).postDataJSON().impulse;
       assert.ok(impulse[0] > 0.5 && Math.abs(impulse[1]) < 0.2 * impulse[0], `impulse ${impulse}`);
       await page.waitForFunction((n0) => window.__quadlab.log.last.n > n0 + 30, from, { timeout: 10_000 });

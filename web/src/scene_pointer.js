@@ -1,5 +1,6 @@
 // What the left button does in the scene: pressed on a target marker it drags the target (and
-// pushes nothing); pressed anywhere else, its release pushes the vehicle toward the pointer.
+// pushes nothing); shift + click anywhere else pushes the vehicle toward the pointer on release.
+// A plain click (to focus the page, say) or drag pushes nothing.
 // Right and middle drags (pan) and the wheel (zoom) belong to OrbitControls.
 
 const HIT_PX = 14; // a press this close to a marker's centre grabs it
@@ -16,13 +17,16 @@ export function pushToward(vehicle, point) {
   return [(dx / distance) * speed, (dy / distance) * speed, 0];
 }
 
+/** Does this left press push? Only with shift held: push is a modifier, never a plain click. */
+export const wantsPush = (event) => event.button === 0 && Boolean(event.shiftKey);
+
 /**
  * canvas: the renderer's element. view: {clientToWorld(x, y), worldToClient(x, y), handles(),
  * vehicle()} where handles() are the draggable targets (target_drag.js) in world m.
  * hooks: {onPush(impulse), onTargetDrag(handle, x, y)}.
  */
 export function attachPointer(canvas, view, hooks) {
-  let press = null; // {id, handle|null, x, y, dragged}
+  let press = null; // {id, handle|null, x, y, dragged, push}
 
   const grab = (event) => {
     let best = null;
@@ -38,7 +42,7 @@ export function attachPointer(canvas, view, hooks) {
   canvas.addEventListener('pointerdown', (event) => {
     if (event.button !== 0) return;
     const handle = grab(event);
-    press = { id: event.pointerId, handle, x: event.clientX, y: event.clientY, dragged: false };
+    press = { id: event.pointerId, handle, x: event.clientX, y: event.clientY, dragged: false, push: wantsPush(event) };
     if (handle) {
       canvas.setPointerCapture(event.pointerId);
       canvas.style.cursor = 'grabbing';
@@ -59,7 +63,7 @@ export function attachPointer(canvas, view, hooks) {
 
   const release = (event, cancelled) => {
     if (!press || press.id !== event.pointerId) return;
-    const { handle, dragged } = press;
+    const { handle, dragged, push } = press;
     press = null;
     if (handle) {
       canvas.style.cursor = 'grab';
@@ -69,7 +73,7 @@ export function attachPointer(canvas, view, hooks) {
       }
       return; // a press on a marker never pushes
     }
-    if (cancelled) return;
+    if (cancelled || !push) return;
     const impulse = pushToward(view.vehicle(), view.clientToWorld(event.clientX, event.clientY));
     if (impulse) hooks.onPush?.(impulse);
   };
