@@ -282,6 +282,33 @@ describe('quadlab dashboard', () => {
     });
   });
 
+  test('keyboard: space pauses and resumes, → steps when paused, r resets; not while typing', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      const commands = [];
+      page.on('request', (req) => { if (req.url().endsWith('/commands')) commands.push(req.postDataJSON().action); });
+      const status = (s) => page.waitForFunction((want) => window.__quadlab.app.run?.status === want, s, { timeout: 5000 });
+      await page.locator('#scene canvas').click({ position: { x: 5, y: 5 } }); // focus the page (pushes nothing)
+      await page.keyboard.press(' ');
+      await status('paused');
+      const n0 = (await lastState(page)).n;
+      await page.keyboard.press('ArrowRight');
+      await page.waitForFunction((n) => window.__quadlab.log.last.n > n, n0, { timeout: 5000 });
+      await page.keyboard.press('r');
+      await page.waitForFunction(() => (window.__quadlab.log.last?.n ?? 0) <= 1, null, { timeout: 5000 });
+      await page.keyboard.press(' ');
+      await status('running');
+      assert.deepEqual(commands, ['pause', 'step', 'reset', 'resume']);
+
+      const input = controller(page, 'x (m)').locator('input');
+      await input.scrollIntoViewIfNeeded();
+      await input.focus();
+      await page.keyboard.press('r');
+      await page.keyboard.press(' ');
+      await sleep(300);
+      assert.deepEqual(commands, ['pause', 'step', 'reset', 'resume'], 'keys typed into a box are no shortcuts');
+    });
+  });
+
   test('the URL holds the settings and a shared link reproduces them', async () => {
     let link;
     let original;

@@ -20,6 +20,7 @@ import * as status from './status.js';
 import { copyLink, linkedStart, readUrlState, writeUrlState } from './url.js';
 import { exportRun } from './export.js';
 import * as sweepPanel from './sweep_panel.js';
+import { keyCommand } from './keys.js';
 
 const log = new RunLog();
 let app = createApp();
@@ -129,6 +130,21 @@ async function start(scenario, overrides, speed) {
   writeUrlState(app);
 }
 
+async function runCommand(action) {
+  if (action === 'reset') log.markRestart();
+  const view = await session.command(action);
+  // Paused, the new run may send no step yet: drop the old one now.
+  if (view && action === 'reset' && log.afterResetAnswered(view.step)) redrawRun();
+}
+
+// Space, → and r (keys.js); a handled key does nothing else (space would scroll or press a button).
+function onKey(event) {
+  const action = keyCommand(event, app.run?.status);
+  if (!action || !session.id) return;
+  event.preventDefault();
+  runCommand(action);
+}
+
 // The Sweep tab takes the charts' place; a cell + seed opens as a new live session.
 function initSweep() {
   const tab = document.querySelector('#tab-sweep');
@@ -165,12 +181,7 @@ async function main() {
       refreshPlots();
     },
     speed: (speed) => session.patch({ speed }),
-    command: async (action) => {
-      if (action === 'reset') log.markRestart();
-      const view = await session.command(action);
-      // Paused, the new run may send no step yet: drop the old one now.
-      if (view && action === 'reset' && log.afterResetAnswered(view.step)) redrawRun();
-    },
+    command: runCommand,
     push: (impulse) => session.command('push', impulse),
     follow: scene.setFollow,
     exportRun: async (kind) => {
@@ -180,6 +191,7 @@ async function main() {
     copyLink: async () => status.toast('info', await copyLink()),
   });
   initSweep();
+  window.addEventListener('keydown', onKey);
   window.addEventListener('pagehide', () => {
     session.stop();
     sweepPanel.stop();

@@ -1,0 +1,19 @@
+// Keyboard shortcuts: space pauses or resumes, → steps once while paused, r resets. Keys typed
+// into a field (the panel's number boxes, the sweep's inputs) are the field's, never a shortcut.
+
+const TYPING = new Set(['INPUT', 'TEXTAREA', 'SELECT']);
+
+/** Is the key event aimed at something the user types into? */
+export const typing = (target) => Boolean(target) && (TYPING.has(target.tagName) || target.isContentEditable === true);
+
+/**
+ * The run command for a keydown, or null. event: {key, target, ctrlKey, metaKey, altKey, repeat};
+ * status: the run's status ('running' | 'paused' | 'holding' | undefined).
+ */
+export function keyCommand(event, status) {
+  if (event.ctrlKey || event.metaKey || event.altKey || typing(event.target)) return null;
+  if (event.key === ' ') return event.repeat ? null : status === 'paused' ? 'resume' : 'pause';
+  if (event.key === 'ArrowRight') return status === 'paused' ? 'step' : null;
+  if (event.key === 'r' || event.key === 'R') return event.repeat ? null : 'reset';
+  return null;
+}
