@@ -309,6 +309,28 @@ describe('quadlab dashboard', () => {
     });
   });
 
+  test('after a speed change and a reset the run pill\'s speed and real-time factor agree', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      const pill = page.locator('#status-run');
+      await selectOption(page, 'speed', '0.25×');
+      await page.waitForFunction(() => /0\.25× · real-time ×0\.2/.test(document.querySelector('#status-run').textContent), null, { timeout: 8000 });
+      await selectOption(page, 'speed', '1×');
+      await clickButton(page, 'reset');
+      const seen = [];
+      for (let i = 0; i < 40; i++) {
+        const text = await pill.textContent();
+        const speed = Number(text.match(/ ([\d.]+)× /)?.[1] ?? text.match(/ ([\d.]+)×$/)?.[1]);
+        const rt = text.match(/real-time ×([\d.]+)/);
+        if (rt) {
+          seen.push(text);
+          assert.ok(Math.abs(Number(rt[1]) - speed) <= 0.25 * speed, `the pill reads "${text}"`);
+        }
+        await sleep(100);
+      }
+      assert.ok(seen.length > 0 && / 1× · real-time ×/.test(seen.at(-1)), `the factor came back at 1×: ${seen.at(-1)}`);
+    });
+  });
+
   test('the URL holds the settings and a shared link reproduces them', async () => {
     let link;
     let original;

@@ -26,7 +26,14 @@ const log = new RunLog();
 let app = createApp();
 
 const session = new Session({
-  view: (view) => status.showRun(view, log.dropped),
+  view: (view) => {
+    // A PATCH's or command's answer is the newest run state: frames show it until the next status event.
+    const { spec, ...run } = view;
+    const changed = run.status !== app.run?.status;
+    app = { ...app, run };
+    status.showRun(run, log.dropped);
+    if (changed) refreshPlots();
+  },
   frame: onFrame,
   plan: onPlan,
   solver: (ev) => {

@@ -1,8 +1,10 @@
 // The status bar (run and tracking, solver, connection) and the toasts that show every error to the user.
 import { trackingText } from './tracking.js';
+import { measuredFactor, newSpeedWatch, runText, watchSpeed } from './run_text.js';
 
 const TOAST_MS = { info: 4000, warn: 10000, error: 15000 };
 let el = {};
+let speedWatch = newSpeedWatch();
 
 /** root: the document. Uncaught errors and rejections become toasts too. */
 export function init(root) {
@@ -42,16 +44,14 @@ export function describe(err, what) {
   return `${what}: ${err.message}${field} (${err.code ?? 'error'})`;
 }
 
-/** The run pill: status (holding after the horizon), tracking and its error, clock, speed. Its colour is the tracking's. */
+/** The run pill: status (holding after the horizon), tracking and its error, clock, speed, and the
+ *  measured real-time factor once it describes the current speed (run_text.js). Its colour is the tracking's. */
 export function showRun(run, dropped) {
-  const { status, t, step, speed, realtime_factor: rt } = run;
-  const tracking = trackingText(run);
-  const trackingPart = tracking ? ` · ${tracking}` : '';
-  const rtText = rt ? ` · real-time ×${rt.toFixed(2)}` : '';
-  const droppedText = dropped ? ` · ${dropped} steps dropped` : '';
-  el.run.textContent = `${status}${trackingPart} · t = ${t.toFixed(2)} s · step ${step} · ${speed}×${rtText}${droppedText}`;
-  el.run.dataset.status = status;
-  if (tracking) el.run.dataset.tracking = run.tracking;
+  const now = performance.now();
+  speedWatch = watchSpeed(speedWatch, run, now);
+  el.run.textContent = runText(run, { dropped, rt: measuredFactor(speedWatch, run, now) });
+  el.run.dataset.status = run.status;
+  if (trackingText(run)) el.run.dataset.tracking = run.tracking;
   else delete el.run.dataset.tracking;
 }
 
@@ -77,3 +77,4 @@ export function setConnection(state) {
   el.connection.textContent = { open: 'live', reconnecting: 'reconnecting…', closed: 'offline' }[state];
   el.connection.dataset.state = state;
 }
+

@@ -1,0 +1,33 @@
+// The run pill's words, and when its measured real-time factor can be believed. The server measures
+// real_time_factor over ~1 s windows and sends it about once a second, so for up to ~2 s after a
+// speed change, a reset or a resume it still describes the run before: "1× · real-time ×0.25".
+// The pill leaves the factor out until a whole window has been flown since the change.
+import { trackingText } from './tracking.js';
+
+export const SETTLE_MS = 2200; // one measuring window (1 s) + one status period (1 s) + slack
+
+export const newSpeedWatch = () => ({ speed: null, status: null, step: -1, since: -Infinity });
+
+/** A status event or session view at wall time `now` (ms): restarts the wait when the speed, the status or the run changed. */
+export function watchSpeed(watch, { speed, status, step }, now) {
+  const changed = speed !== watch.speed || status !== watch.status || step < watch.step;
+  return { speed, status, step, since: changed ? now : watch.since };
+}
+
+/** The measured factor, or null while it still describes the run before a change (or the run is not flying). */
+export function measuredFactor(watch, run, now) {
+  const rt = run.realtime_factor;
+  if (!rt || run.status === 'paused' || now - watch.since < SETTLE_MS) return null;
+  return rt;
+}
+
+/** "running · on plan 0.02 m · t = 1.20 s · step 120 · 0.25× · real-time ×0.25 · 3 steps dropped". */
+export function runText(run, { dropped = 0, rt = null } = {}) {
+  const tracking = trackingText(run);
+  const parts = [run.status];
+  if (tracking) parts.push(tracking);
+  parts.push(`t = ${run.t.toFixed(2)} s`, `step ${run.step}`, `${run.speed}×`);
+  if (rt) parts.push(`real-time ×${rt.toFixed(2)}`);
+  if (dropped) parts.push(`${dropped} steps dropped`);
+  return parts.join(' · ');
+}
