@@ -331,6 +331,23 @@ describe('quadlab dashboard', () => {
     });
   });
 
+  test('flip without limits: a warning names the negative thrust, and its button turns on u min 0', async () => {
+    await withPage('#scenario=flip', async (page) => {
+      const warning = page.locator('#thrust-warning');
+      await warning.waitFor({ state: 'visible', timeout: 10_000 });
+      assert.match(await warning.textContent(), /Rotors cannot push down: \d+ steps? of this plan ask for negative thrust \(down to -\d/);
+      await page.screenshot({ path: screenshotPath('negative-thrust-warning') });
+      const patched = page.waitForRequest((req) => req.method() === 'PATCH');
+      await warning.locator('button').click();
+      const body = (await patched).postDataJSON();
+      assert.equal(body.spec.controller.u_min, 0, `PATCH ${JSON.stringify(body)}`);
+      await warning.waitFor({ state: 'hidden', timeout: 20_000 });
+      const plan = await debug(page, () => window.__quadlab.app.plan);
+      assert.ok(plan.u.every((u) => u.every((v) => v >= 0)), 'the limited plan asks for no negative thrust');
+      assert.equal(await debug(page, () => window.__quadlab.params.limits), true, 'the panel shows the limits on');
+    });
+  });
+
   test('the URL holds the settings and a shared link reproduces them', async () => {
     let link;
     let original;

@@ -2,7 +2,7 @@
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import { test } from 'node:test';
-import { firstValue, hoverThrust, thrustLines } from '../../web/src/thrust.js';
+import { firstValue, hoverThrust, negativeThrust, negativeThrustText, thrustLines } from '../../web/src/thrust.js';
 
 const header = fs.readFileSync(new URL('../../include/quadlab/model.hpp', import.meta.url), 'utf8');
 const constant = (name) => Number(header.match(new RegExp(`double ${name} = ([0-9.]+);`))[1]);
@@ -30,4 +30,16 @@ test('the thrust lines of a spec: hover, and a limit pair shown by its u1 entry'
   assert.deepEqual(thrustLines({ model: { mass: 1, gravity: 10 }, controller: { u_min: null, u_max: [null, 4] } }), { hover: 5, uMin: null, uMax: null });
   assert.deepEqual(thrustLines(null), { hover: null, uMin: null, uMax: null });
   assert.equal(firstValue(3), 3);
+});
+
+test('negative thrust in a plan: the steps that ask for it and the most negative value', () => {
+  assert.equal(negativeThrust({ u: [[2.9, 2.9], [0, 3]] }), null, 'zero is allowed');
+  assert.equal(negativeThrust(null), null);
+  assert.equal(negativeThrust({ u: [] }), null);
+  const found = negativeThrust({ u: [[3, 3], [-1, 2], [4, -5.7], [2, 2]] });
+  assert.deepEqual(found, { steps: 2, least: -5.7 });
+  const text = negativeThrustText(found);
+  assert.match(text, /^Rotors cannot push down: 2 steps of this plan ask for negative thrust \(down to -5\.7 N\)/);
+  assert.match(text, /Turn on thrust limits/);
+  assert.match(negativeThrustText({ steps: 1, least: -0.04 }), /1 step of/);
 });

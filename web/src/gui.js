@@ -214,6 +214,13 @@ function onTarget() {
   }
 }
 
+/** Turns the thrust limits on with u min = uMin (N), as if set in the panel, and sends the edit. */
+export function limitThrust(uMin = 0) {
+  Object.assign(params, { limits: true, uMin });
+  gui.controllersRecursive().forEach((c) => c.updateDisplay());
+  onLimits();
+}
+
 function onLimits() {
   edit({ controller: { u_min: params.limits ? params.uMin : null, u_max: params.limits ? params.uMax : null } });
 }

@@ -10,7 +10,7 @@ import { targetPatch } from './target_drag.js';
 import { Session } from './session.js';
 import { RunLog } from './state.js';
 import { mergeSpec } from './spec.js';
-import { thrustLines } from './thrust.js';
+import { negativeThrust, negativeThrustText, thrustLines } from './thrust.js';
 import { specBounds } from './bounds.js';
 import { afterStartFailure } from './retry.js';
 import * as scene from './scene.js';
@@ -94,6 +94,8 @@ function onPlan(plan) {
   if (plan.z?.length) scene.showPlan(plan);
   status.showSolver(plan);
   if (warning) status.toast('warn', warning);
+  const negative = negativeThrust(plan);
+  status.showThrustWarning(negative && negativeThrustText(negative), () => gui.limitThrust(0));
   refreshPlots();
 }
 
@@ -118,6 +120,7 @@ async function onFailure(err, what) {
 
 async function start(scenario, overrides, speed) {
   app = starting(app, { scenario, overrides, speed });
+  status.showThrustWarning(null);
   log.clear();
   redrawRun();
   let view;

@@ -16,6 +16,7 @@ export function init(root) {
     solver: root.querySelector('#status-solver'),
     connection: root.querySelector('#status-connection'),
     toasts: root.querySelector('#toasts'),
+    thrust: root.querySelector('#thrust-warning'),
   };
 }
 
@@ -78,3 +79,10 @@ export function setConnection(state) {
   el.connection.dataset.state = state;
 }
 
+/** The negative-thrust warning: shown with `text` (and its button calling `fix`), or hidden when text is null. */
+export function showThrustWarning(text, fix) {
+  el.thrust.hidden = !text;
+  if (!text) return;
+  el.thrust.querySelector('span').textContent = text;
+  el.thrust.querySelector('button').onclick = fix;
+}

@@ -15,3 +15,27 @@ export function thrustLines(spec) {
     uMax: firstValue(ctl?.u_max ?? null),
   };
 }
+
+/**
+ * Negative thrust in a plan (plan.u: [[u1, u2] per step], N): rotors cannot push down, so an
+ * unconstrained solve asking for it flies something no real vehicle can. Returns
+ * {steps, least} — how many steps ask for u < 0 on either rotor and the most negative value —
+ * or null when none does.
+ */
+export function negativeThrust(plan) {
+  let steps = 0;
+  let least = 0;
+  for (const u of plan?.u ?? []) {
+    const low = Math.min(...u.filter(Number.isFinite));
+    if (low < 0) {
+      steps++;
+      least = Math.min(least, low);
+    }
+  }
+  return steps ? { steps, least } : null;
+}
+
+/** The warning's words for negativeThrust's answer. */
+export const negativeThrustText = ({ steps, least }) =>
+  `Rotors cannot push down: ${steps} step${steps === 1 ? '' : 's'} of this plan ask for negative thrust `
+  + `(down to ${least.toFixed(1)} N). Turn on thrust limits (u min 0) to plan what the rotors can do.`;
