@@ -348,6 +348,20 @@ describe('quadlab dashboard', () => {
     });
   });
 
+  test('number boxes show a sensible precision: the flip\'s θ target is not a cut-off 3.14159…', async () => {
+    await withPage('#scenario=flip', async (page) => {
+      await controller(page, 'segment').locator('select').selectOption({ label: '2: steps 400–500' });
+      const theta = await debug(page, () => window.__quadlab.params.targetTheta);
+      assert.ok(Math.abs(theta * 1000 - Math.round(theta * 1000)) > 1e-6, `the target θ ${theta} has more than 3 decimals`);
+      const shown = await controller(page, 'θ (rad)').locator('input').inputValue();
+      assert.equal(shown, theta.toFixed(3), `the θ box reads "${shown}"`);
+      for (const label of ['x (m)', 'y (m)', 'u min (N)', 'u max (N)']) {
+        const value = await controller(page, label).locator('input').inputValue();
+        assert.match(value, /^-?\d+(\.\d{1,2})?$/, `${label} reads "${value}"`);
+      }
+    });
+  });
+
   test('the URL holds the settings and a shared link reproduces them', async () => {
     let link;
     let original;

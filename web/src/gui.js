@@ -84,19 +84,20 @@ export function init(container, guiHandlers) {
   controls.q = Q_LABELS.map((label, i) => logSlider(weights, `q${i}`, LOG_Q, `Q ${label}`, onWeights));
   controls.r = [0, 1].map((i) => logSlider(weights, `r${i}`, LOG_R, `R u${i + 1}`, onWeights));
 
+  // Number boxes show a few decimals (a spec's θ = π would not fit); the values keep full precision.
   controls.target = gui.addFolder('Target');
-  controls.target.add(params, 'targetX', -5, 5, 0.05).name('x (m)').onChange(onTarget);
-  controls.target.add(params, 'targetY', -5, 5, 0.05).name('y (m)').onChange(onTarget);
-  controls.target.add(params, 'targetTheta', -7, 7, 0.01).name('θ (rad)').onChange(onTarget);
+  controls.target.add(params, 'targetX', -5, 5, 0.05).decimals(2).name('x (m)').onChange(onTarget);
+  controls.target.add(params, 'targetY', -5, 5, 0.05).decimals(2).name('y (m)').onChange(onTarget);
+  controls.target.add(params, 'targetTheta', -7, 7, 0.01).decimals(3).name('θ (rad)').onChange(onTarget);
 
   const limits = gui.addFolder('Thrust limits');
   limits.add(params, 'limits').name('on').onChange(onLimits);
-  limits.add(params, 'uMin', -5, 10, 0.05).name('u min (N)').onChange(onLimits);
-  limits.add(params, 'uMax', 0, 20, 0.05).name('u max (N)').onChange(onLimits);
+  limits.add(params, 'uMin', -5, 10, 0.05).decimals(2).name('u min (N)').onChange(onLimits);
+  limits.add(params, 'uMax', 0, 20, 0.05).decimals(2).name('u max (N)').onChange(onLimits);
 
   const disturbance = gui.addFolder('Disturbance');
   disturbance.add(params, 'disturbance').name('on').onChange(onDisturbance);
-  disturbance.add(params, 'magnitude', 0, 5, 0.1).name('magnitude').onChange(onDisturbance);
+  disturbance.add(params, 'magnitude', 0, 5, 0.1).decimals(2).name('magnitude').onChange(onDisturbance);
   disturbance.add(params, 'period', 10, 500, 10).name('period (steps)').onChange(onDisturbance);
   disturbance.add(params, 'seed', 0, 9999, 1).name('seed').onChange(onDisturbance);
 
