@@ -362,6 +362,29 @@ describe('quadlab dashboard', () => {
     });
   });
 
+  test('charts: y-axis titles with units; LQR\'s cost panel says why it is empty; one re-plan is not 0…100', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      const titles = async (id) => (await debug(page, () => window.__quadlab.axisTitles()))[id];
+      assert.deepEqual(await titles('position'), [null, 'position (m)']);
+      assert.deepEqual(await titles('attitude'), [null, 'θ (rad)']);
+      assert.deepEqual(await titles('velocity'), [null, 'm/s, rad/s']);
+      assert.deepEqual(await titles('thrust'), [null, 'thrust (N)']);
+      const note = page.locator('#chart-cost .chart-note');
+      await note.waitFor({ state: 'visible', timeout: 5000 });
+      assert.match(await note.textContent(), /^No iterations: LQR is solved in closed form/);
+      assert.equal(await page.locator('#chart-cost .uplot').isVisible(), false, 'the empty chart is hidden');
+      await page.waitForFunction(() => window.__quadlab.plotLengths().solves === 1, null, { timeout: 5000 });
+      const [x0, x1] = (await debug(page, () => window.__quadlab.plotRanges())).solves;
+      assert.ok(x0 >= 0 && x0 < 1 && x1 > 1 && x1 <= 3, `one re-plan on an x axis ${x0}…${x1}`);
+      await page.locator('#charts').screenshot({ path: screenshotPath('charts-lqr') });
+
+      await selectOption(page, 'controller', 'ilqr');
+      await note.waitFor({ state: 'hidden', timeout: 5000 });
+      assert.ok(await page.locator('#chart-cost .uplot').isVisible(), 'iLQR shows its cost chart');
+      assert.deepEqual(await titles('cost'), [null, 'cost']);
+    });
+  });
+
   test('the URL holds the settings and a shared link reproduces them', async () => {
     let link;
     let original;

@@ -67,7 +67,8 @@ const session = new Session({
 
 function refreshPlots() {
   const live = app.run?.status === 'running' || app.run?.status === 'holding'; // the hold law flies too
-  plots.update({ log, live, limits: thrustLines(app.spec), cost: app.cost, solves: app.solves });
+  const controller = app.spec?.controller?.type ?? app.plan?.controller;
+  plots.update({ log, live, limits: thrustLines(app.spec), cost: app.cost, solves: app.solves, controller });
 }
 
 // After the log was cleared: an empty trail and charts.
@@ -229,7 +230,7 @@ async function main() {
 window.__quadlab = {
   get app() { return app; },
   get sessionId() { return session.id; },
-  log, params: gui.params, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats, plotLengths: plots.lengths,
+  log, params: gui.params, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
 };
 
 main();

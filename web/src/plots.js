@@ -2,6 +2,7 @@
 // solve time and iterations per re-plan). Data is columnar; setData runs once per animation frame at most.
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
+import { costNote, fixedTicks, replanRange } from './chart_axes.js';
 
 const WINDOW_S = 10; // rolling window while flying; the whole run is shown when paused
 const SYNC_KEY = 'quadlab-time';
@@ -16,26 +17,32 @@ const yRange = (u, min, max) => (max - min < 1e-6 ? [min - 0.5, max + 0.5] : uPl
 const WHOLE = [1, 2, 5, 10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000]; // re-plans are counted
 const fromZero = (u, min, max) => [0, max > 0 ? max * 1.1 : 1];
 const sci = (u, values) => values.map((v) => (v == null ? '' : v.toExponential(0)));
+const ticks = (u, values) => fixedTicks(values);
+const TITLE = { labelSize: 14, labelFont: '11px system-ui, sans-serif', font: '11px system-ui, sans-serif' };
 
 // Each time chart: its series and how to cut its columns out of the RunLog from index i0.
 const TIME_CHARTS = [
   {
     id: 'position',
+    unit: 'position (m)',
     series: [line('x (m)', '#4fc3f7'), ref('x ref', '#4fc3f7'), line('y (m)', '#ffb74d'), ref('y ref', '#ffb74d')],
     columns: (log, i0) => [log.z[0], log.zDes[0], log.z[2], log.zDes[2]].map((c) => c.slice(i0)),
   },
   {
     id: 'attitude',
+    unit: 'θ (rad)',
     series: [line('θ (rad)', '#c77dff'), ref('θ ref', '#c77dff')],
     columns: (log, i0) => [log.z[4], log.zDes[4]].map((c) => c.slice(i0)),
   },
   {
     id: 'velocity',
+    unit: 'm/s, rad/s',
     series: [line('vx (m/s)', '#4fc3f7'), line('vy (m/s)', '#ffb74d'), line('ω (rad/s)', '#c77dff')],
     columns: (log, i0) => [log.z[1], log.z[3], log.z[5]].map((c) => c.slice(i0)),
   },
   {
     id: 'thrust',
+    unit: 'thrust (N)',
     series: [
       line('u1 (N)', '#ff8a3d'),
       line('u2 (N)', '#3db8ff'),
@@ -73,7 +80,7 @@ export function init(root) {
     const options = {
       scales: { x: { time: false }, y: { range: yRange } },
       cursor: { sync: { key: SYNC_KEY } },
-      axes: [AXIS, { ...AXIS, size: 44 }],
+      axes: [AXIS, { ...AXIS, ...TITLE, label: chart.unit, size: 44, values: ticks }],
       series: [{ label: 't (s)', value: (u, v) => (v == null ? '–' : v.toFixed(2)) }, ...chart.series],
     };
     const empty = [[], ...chart.series.map(() => [])];
@@ -82,17 +89,22 @@ export function init(root) {
   charts.set('cost', {
     plot: makeChart(root.querySelector('#chart-cost'), {
       scales: { x: { time: false }, y: { distr: 3 } }, // log scale: cost falls over decades
-      axes: [AXIS, { ...AXIS, size: 48, values: sci }],
+      axes: [AXIS, { ...AXIS, ...TITLE, label: 'cost', size: 48, values: sci }],
       series: [{ label: 'iteration' }, line('iLQR cost', '#8fd16a', { points: { show: true, size: 4 } })],
     }, [[], []]),
   });
+  const note = document.createElement('p');
+  note.className = 'chart-note';
+  note.hidden = true;
+  root.querySelector('#chart-cost').append(note);
+  charts.get('cost').note = note;
   // One point per re-plan (each PATCH's re-solve; for MPC every re-plan of its moving window).
   charts.set('solves', {
     plot: makeChart(root.querySelector('#chart-solves'), {
-      scales: { x: { time: false }, ms: { range: fromZero }, it: { range: fromZero } },
+      scales: { x: { time: false, range: (u, min, max) => replanRange(min, max) }, ms: { range: fromZero }, it: { range: fromZero } },
       axes: [
         { ...AXIS, label: 're-plan', labelSize: 14, size: 28, incrs: WHOLE },
-        { ...AXIS, scale: 'ms', label: 'solve (ms)', labelSize: 14, size: 40 },
+        { ...AXIS, scale: 'ms', label: 'solve (ms)', labelSize: 14, size: 48, values: ticks },
         { ...AXIS, scale: 'it', side: 1, label: 'iterations', labelSize: 14, size: 40, grid: { show: false } },
       ],
       series: [
@@ -105,7 +117,7 @@ export function init(root) {
 }
 
 /**
- * model: {log (RunLog), live (rolling window?), limits: {hover, uMin, uMax},
+ * model: {log (RunLog), live (rolling window?), limits: {hover, uMin, uMax}, controller (its type),
  *         cost: {version, iterations[], costs[]}, solves: {version, n[], ms[], iterations[]}}.
  * Redraws on the next animation frame, only what changed.
  */
@@ -118,7 +130,13 @@ export function update(next) {
 
 function draw() {
   frameRequested = false;
-  const { log, live, limits, cost, solves } = model;
+  const { log, live, limits, cost, solves, controller } = model;
+  // LQR and TV-LQR do not iterate: a note says so in place of an empty cost chart.
+  const { note, plot: costPlot } = charts.get('cost');
+  const text = costNote(controller);
+  note.hidden = !text;
+  note.textContent = text ?? '';
+  costPlot.root.hidden = Boolean(text);
   if (log.version !== drawn.version || live !== drawn.live) {
     const tLast = log.length ? log.t[log.length - 1] : 0;
     const i0 = live ? log.indexAtTime(tLast - WINDOW_S) : 0;
@@ -136,6 +154,16 @@ function draw() {
     charts.get('solves').plot.setData([solves.n, solves.ms, solves.iterations]);
     drawn.solves = solves.version;
   }
+}
+
+/** Each chart's axis titles (null where none), drawn on its canvas, for tests. */
+export function axisTitles() {
+  return Object.fromEntries([...charts].map(([id, { plot }]) => [id, plot.axes.map((a) => a.label ?? null)]));
+}
+
+/** Each chart's x range [min, max], for tests. */
+export function xRanges() {
+  return Object.fromEntries([...charts].map(([id, { plot }]) => [id, [plot.scales.x.min, plot.scales.x.max]]));
 }
 
 /** Points per time chart, for tests. */
