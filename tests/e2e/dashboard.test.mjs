@@ -335,7 +335,7 @@ describe('quadlab dashboard', () => {
     await withPage('#scenario=flip', async (page) => {
       const warning = page.locator('#thrust-warning');
       await warning.waitFor({ state: 'visible', timeout: 10_000 });
-      assert.match(await warning.textContent(), /Rotors cannot push down: \d+ steps? of this plan ask for negative thrust \(down to -\d/);
+      assert.match(await warning.textContent(), /Rotors cannot push down: \d+ steps? of this plan ask for negative thrust \(down to -\d[\d.]* N\)\.\s*turn on thrust limits \(u min 0\)/);
       await page.screenshot({ path: screenshotPath('negative-thrust-warning') });
       const patched = page.waitForRequest((req) => req.method() === 'PATCH');
       await warning.locator('button').click();

@@ -39,7 +39,6 @@ test('negative thrust in a plan: the steps that ask for it and the most negative
   const found = negativeThrust({ u: [[3, 3], [-1, 2], [4, -5.7], [2, 2]] });
   assert.deepEqual(found, { steps: 2, least: -5.7 });
   const text = negativeThrustText(found);
-  assert.match(text, /^Rotors cannot push down: 2 steps of this plan ask for negative thrust \(down to -5\.7 N\)/);
-  assert.match(text, /Turn on thrust limits/);
+  assert.equal(text, 'Rotors cannot push down: 2 steps of this plan ask for negative thrust (down to -5.7 N).');
   assert.match(negativeThrustText({ steps: 1, least: -0.04 }), /1 step of/);
 });

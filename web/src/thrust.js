@@ -35,7 +35,6 @@ export function negativeThrust(plan) {
   return steps ? { steps, least } : null;
 }
 
-/** The warning's words for negativeThrust's answer. */
+/** The warning's words for negativeThrust's answer (its button turns the limits on). */
 export const negativeThrustText = ({ steps, least }) =>
-  `Rotors cannot push down: ${steps} step${steps === 1 ? '' : 's'} of this plan ask for negative thrust `
-  + `(down to ${least.toFixed(1)} N). Turn on thrust limits (u min 0) to plan what the rotors can do.`;
+  `Rotors cannot push down: ${steps} step${steps === 1 ? '' : 's'} of this plan ask for negative thrust (down to ${least.toFixed(1)} N).`;
