@@ -440,6 +440,35 @@ describe('quadlab dashboard', () => {
     });
   });
 
+  test('at 1280×720 and 1024×768 the non-convergence toast and the thrust warning cover no chart and no control', async () => {
+    const spec = encodeURIComponent(JSON.stringify({ controller: { max_iterations: 1 } }));
+    await withPage(`#scenario=flip&spec=${spec}`, async (page) => {
+      const toast = page.locator('#toasts .toast-warn', { hasText: 'did not converge' });
+      await toast.waitFor({ timeout: 5000 });
+      await page.locator('#thrust-warning').waitFor({ state: 'visible', timeout: 5000 });
+      const overlap = (a, b) => a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
+      for (const size of [{ width: 1280, height: 720 }, { width: 1024, height: 768 }]) {
+        await page.setViewportSize(size);
+        await sleep(300);
+        await page.screenshot({ path: screenshotPath(`toast-${size.width}x${size.height}`) });
+        const boxes = {};
+        for (const sel of ['#toasts .toast-warn', '#thrust-warning', '#charts', '#controls', '#statusbar', '#scene']) {
+          boxes[sel] = await page.locator(sel).first().boundingBox();
+        }
+        for (const note of ['#toasts .toast-warn', '#thrust-warning']) {
+          for (const other of ['#charts', '#controls', '#statusbar']) {
+            assert.ok(!overlap(boxes[note], boxes[other]), `${size.width}×${size.height}: ${note} covers ${other}`);
+          }
+          const [b, sc] = [boxes[note], boxes['#scene']];
+          assert.ok(b.x >= sc.x && b.x + b.width <= sc.x + sc.width + 1, `${size.width}×${size.height}: ${note} leaves the scene`);
+        }
+        assert.ok(!overlap(boxes['#toasts .toast-warn'], boxes['#thrust-warning']), 'the toast covers the warning');
+      }
+      await toast.locator('button').click();
+      await toast.waitFor({ state: 'detached', timeout: 2000 });
+    });
+  });
+
   test('the layout fills 1280×720 and larger windows; charts resize', async () => {
     await withPage('#scenario=hover', async (page) => {
       const measure = () => debug(page, () => ({
