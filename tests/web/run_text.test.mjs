@@ -16,7 +16,10 @@ test('after a speed change the old window\'s factor is not shown next to the new
   assert.match(shown, / 1×$/);
   // A window later the factor is the new speed's, and shown.
   watch = watchSpeed(watch, run(1, 0.99, { step: 300 }), 12_000);
-  assert.equal(measuredFactor(watch, run(1, 0.99), 10_500 + SETTLE_MS), 0.99);
+  assert.equal(measuredFactor(watch, run(1, 0.99), 10_000 + SETTLE_MS), 0.99);
+  // A status event whose step is behind the frames' does not restart the wait.
+  watch = watchSpeed(watch, run(1, 0.99, { step: 290 }), 13_000);
+  assert.equal(measuredFactor(watch, run(1, 0.99), 13_000), 0.99);
 });
 
 test('a paused run has no factor; resuming waits a window', () => {

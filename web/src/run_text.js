@@ -1,17 +1,18 @@
 // The run pill's words, and when its measured real-time factor can be believed. The server measures
 // real_time_factor over ~1 s windows and sends it about once a second, so for up to ~2 s after a
-// speed change, a reset or a resume it still describes the run before: "1× · real-time ×0.25".
-// The pill leaves the factor out until a whole window has been flown since the change.
+// speed change or a resume it still describes the run before: "1× · real-time ×0.25". The pill
+// leaves the factor out until a whole window has been flown since the change. (A reset changes
+// neither; the step is no sign of one: a status event may carry a step older than the frames'.)
 import { trackingText } from './tracking.js';
 
 export const SETTLE_MS = 2200; // one measuring window (1 s) + one status period (1 s) + slack
 
-export const newSpeedWatch = () => ({ speed: null, status: null, step: -1, since: -Infinity });
+export const newSpeedWatch = () => ({ speed: null, status: null, since: -Infinity });
 
-/** A status event or session view at wall time `now` (ms): restarts the wait when the speed, the status or the run changed. */
-export function watchSpeed(watch, { speed, status, step }, now) {
-  const changed = speed !== watch.speed || status !== watch.status || step < watch.step;
-  return { speed, status, step, since: changed ? now : watch.since };
+/** A status event or session view at wall time `now` (ms): restarts the wait when the speed or the status changed. */
+export function watchSpeed(watch, { speed, status }, now) {
+  const changed = speed !== watch.speed || status !== watch.status;
+  return { speed, status, since: changed ? now : watch.since };
 }
 
 /** The measured factor, or null while it still describes the run before a change (or the run is not flying). */
