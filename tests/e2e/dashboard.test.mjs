@@ -473,7 +473,8 @@ describe('quadlab dashboard', () => {
     await withPage('#scenario=hover', async (page) => {
       const measure = () => debug(page, () => ({
         overflow: document.documentElement.scrollWidth > innerWidth || document.documentElement.scrollHeight > innerHeight,
-        charts: [...document.querySelectorAll('.chart')].map((c) => c.querySelector('canvas').getBoundingClientRect().width),
+        // The cost chart is hidden for LQR (a note in its place): its box then.
+        charts: [...document.querySelectorAll('.chart')].map((c) => (c.querySelector('.uplot:not([hidden]) canvas') ?? c).getBoundingClientRect().width),
         scene: document.querySelector('#scene canvas').getBoundingClientRect().width,
       }));
       const small = await measure();
