@@ -28,7 +28,7 @@ let app = createApp();
 const session = new Session({
   view: (view) => {
     // A PATCH's or command's answer is the newest run state: frames show it until the next status event.
-    const { spec, ...run } = view;
+    const { spec: _spec, ...run } = view; // the run state without the spec
     const changed = run.status !== app.run?.status;
     app = { ...app, run };
     status.showRun(run, log.dropped);
