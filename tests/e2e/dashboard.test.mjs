@@ -469,6 +469,32 @@ describe('quadlab dashboard', () => {
     });
   });
 
+  test('at 1024×768 and 1280×720 the hint still says shift+click pushes, and the run pill is whole', async () => {
+    await withPage('#scenario=flip', async (page) => {
+      for (const size of [{ width: 1024, height: 768 }, { width: 1280, height: 720 }]) {
+        await page.setViewportSize(size);
+        await sleep(300);
+        const m = await debug(page, () => {
+          const hint = document.querySelector('.hint');
+          const probe = document.createElement('span');
+          probe.style.cssText = 'position:absolute;visibility:hidden;white-space:nowrap;font:inherit';
+          probe.textContent = 'shift+click: push';
+          hint.append(probe);
+          const need = probe.getBoundingClientRect().width;
+          probe.remove();
+          const run = document.querySelector('#status-run');
+          const bar = document.querySelector('#statusbar').getBoundingClientRect();
+          const h = hint.getBoundingClientRect();
+          return { need, shown: Math.min(h.right, bar.right) - h.left, runCut: run.scrollWidth > run.clientWidth + 1 };
+        });
+        assert.ok(m.shown >= m.need, `${size.width}×${size.height}: the hint shows ${m.shown.toFixed(0)} of the ${m.need.toFixed(0)} px "shift+click: push" needs`);
+        assert.equal(m.runCut, false, `${size.width}×${size.height}: the run pill is cut`);
+        await page.locator('#statusbar').screenshot({ path: screenshotPath(`statusbar-${size.width}`) });
+      }
+      await page.setViewportSize({ width: 1280, height: 720 });
+    });
+  });
+
   test('the layout fills 1280×720 and larger windows; charts resize', async () => {
     await withPage('#scenario=hover', async (page) => {
       const measure = () => debug(page, () => ({
