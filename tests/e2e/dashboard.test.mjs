@@ -306,6 +306,15 @@ describe('quadlab dashboard', () => {
       await page.keyboard.press(' ');
       await sleep(300);
       assert.deepEqual(commands, ['pause', 'step', 'reset', 'resume'], 'keys typed into a box are no shortcuts');
+
+      // A focused panel button (just clicked) does not also take the space: one command per key.
+      await clickButton(page, 'pause');
+      await status('paused');
+      await sleep(500); // a status event sent before the pause may still be on its way
+      await page.keyboard.press(' ');
+      await status('running');
+      await sleep(300);
+      assert.deepEqual(commands.slice(4), ['pause', 'resume'], 'space on a focused button');
     });
   });
 

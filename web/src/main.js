@@ -148,12 +148,21 @@ async function runCommand(action) {
   if (view && action === 'reset' && log.afterResetAnswered(view.step)) redrawRun();
 }
 
-// Space, → and r (keys.js); a handled key does nothing else (space would scroll or press a button).
+// Space, → and r (keys.js); a handled key does nothing else: a focused button (the panel's pause,
+// just clicked) would press itself on the space's keyup, so that keyup is swallowed too.
+let spaceTaken = false;
 function onKey(event) {
   const action = keyCommand(event, app.run?.status);
   if (!action || !session.id) return;
   event.preventDefault();
+  if (event.key === ' ') spaceTaken = true;
   runCommand(action);
+}
+
+function onKeyUp(event) {
+  if (event.key !== ' ' || !spaceTaken) return;
+  spaceTaken = false;
+  event.preventDefault();
 }
 
 // The Sweep tab takes the charts' place; a cell + seed opens as a new live session.
@@ -202,7 +211,9 @@ async function main() {
     copyLink: async () => status.toast('info', await copyLink()),
   });
   initSweep();
-  window.addEventListener('keydown', onKey);
+  // Capture: lil-gui's buttons keep their keys from bubbling.
+  window.addEventListener('keydown', onKey, true);
+  window.addEventListener('keyup', onKeyUp, true);
   window.addEventListener('pagehide', () => {
     session.stop();
     sweepPanel.stop();
