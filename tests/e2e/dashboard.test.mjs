@@ -248,14 +248,29 @@ describe('quadlab dashboard', () => {
     });
   });
 
-  test('a click in the scene pushes the vehicle toward the click', async () => {
+  test('a plain click or drag in the scene pushes nothing; shift+click pushes toward the click', async () => {
     await withPage('#scenario=hover', async (page) => {
+      const pushes = [];
+      page.on('request', (req) => {
+        if (req.url().endsWith('/commands') && req.postDataJSON()?.action === 'push') pushes.push(req);
+      });
       await sleep(500);
       const [x, , y] = (await lastState(page)).z;
       const target = await debug(page, ([wx, wy]) => window.__quadlab.worldToClient(wx, wy), [x + 1.5, y]);
+      await page.mouse.click(target.x, target.y); // e.g. to focus the page
+      await page.mouse.move(target.x, target.y + 40);
+      await page.mouse.down();
+      await page.mouse.move(target.x + 60, target.y + 40, { steps: 5 });
+      await page.mouse.up();
+      await sleep(500);
+      assert.equal(pushes.length, 0, 'a plain click or drag sent a push');
+      assert.match(await page.locator('.hint').textContent(), /shift\+click: push/);
+
       const pushed = page.waitForRequest((req) => req.url().endsWith('/commands') && req.postDataJSON()?.action === 'push');
       const from = (await lastState(page)).n;
+      await page.keyboard.down('Shift');
       await page.mouse.click(target.x, target.y);
+      await page.keyboard.up('Shift');
       const impulse = (await pushed).postDataJSON().impulse;
       assert.ok(impulse[0] > 0.5 && Math.abs(impulse[1]) < 0.2 * impulse[0], `impulse ${impulse}`);
       await page.waitForFunction((n0) => window.__quadlab.log.last.n > n0 + 30, from, { timeout: 10_000 });
@@ -264,6 +279,118 @@ describe('quadlab dashboard', () => {
         return Math.max(...log.z[1].filter((_, i) => log.n[i] > n0));
       }, from);
       assert.ok(vxAfter > 0.5 * impulse[0], `vx after the push: ${vxAfter}`);
+    });
+  });
+
+  test('keyboard: space pauses and resumes, → steps when paused, r resets; not while typing', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      const commands = [];
+      page.on('request', (req) => { if (req.url().endsWith('/commands')) commands.push(req.postDataJSON().action); });
+      const status = (s) => page.waitForFunction((want) => window.__quadlab.app.run?.status === want, s, { timeout: 5000 });
+      await page.locator('#scene canvas').click({ position: { x: 5, y: 5 } }); // focus the page (pushes nothing)
+      await page.keyboard.press(' ');
+      await status('paused');
+      const n0 = (await lastState(page)).n;
+      await page.keyboard.press('ArrowRight');
+      await page.waitForFunction((n) => window.__quadlab.log.last.n > n, n0, { timeout: 5000 });
+      await page.keyboard.press('r');
+      await page.waitForFunction(() => (window.__quadlab.log.last?.n ?? 0) <= 1, null, { timeout: 5000 });
+      await page.keyboard.press(' ');
+      await status('running');
+      assert.deepEqual(commands, ['pause', 'step', 'reset', 'resume']);
+
+      const input = controller(page, 'x (m)').locator('input');
+      await input.scrollIntoViewIfNeeded();
+      await input.focus();
+      await page.keyboard.press('r');
+      await page.keyboard.press(' ');
+      await sleep(300);
+      assert.deepEqual(commands, ['pause', 'step', 'reset', 'resume'], 'keys typed into a box are no shortcuts');
+
+      // A focused panel button (just clicked) does not also take the space: one command per key.
+      await clickButton(page, 'pause');
+      await status('paused');
+      await sleep(500); // a status event sent before the pause may still be on its way
+      await page.keyboard.press(' ');
+      await status('running');
+      await sleep(300);
+      assert.deepEqual(commands.slice(4), ['pause', 'resume'], 'space on a focused button');
+    });
+  });
+
+  test('after a speed change and a reset the run pill\'s speed and real-time factor agree', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      const pill = page.locator('#status-run');
+      await selectOption(page, 'speed', '0.25×');
+      await page.waitForFunction(() => /0\.25× · real-time ×0\.2/.test(document.querySelector('#status-run').textContent), null, { timeout: 8000 });
+      await selectOption(page, 'speed', '1×');
+      await clickButton(page, 'reset');
+      const seen = [];
+      for (let i = 0; i < 40; i++) {
+        const text = await pill.textContent();
+        const speed = Number(text.match(/ ([\d.]+)× /)?.[1] ?? text.match(/ ([\d.]+)×$/)?.[1]);
+        const rt = text.match(/real-time ×([\d.]+)/);
+        if (rt) {
+          seen.push(text);
+          assert.ok(Math.abs(Number(rt[1]) - speed) <= 0.25 * speed, `the pill reads "${text}"`);
+        }
+        await sleep(100);
+      }
+      assert.ok(seen.length > 0 && / 1× · real-time ×/.test(seen.at(-1)), `the factor came back at 1×: ${seen.at(-1)}`);
+    });
+  });
+
+  test('flip without limits: a warning names the negative thrust, and its button turns on u min 0', async () => {
+    await withPage('#scenario=flip', async (page) => {
+      const warning = page.locator('#thrust-warning');
+      await warning.waitFor({ state: 'visible', timeout: 10_000 });
+      assert.match(await warning.textContent(), /Rotors cannot push down: \d+ steps? of this plan ask for negative thrust \(down to -\d[\d.]* N\)\.\s*turn on thrust limits \(u min 0\)/);
+      await page.screenshot({ path: screenshotPath('negative-thrust-warning') });
+      const patched = page.waitForRequest((req) => req.method() === 'PATCH');
+      await warning.locator('button').click();
+      const body = (await patched).postDataJSON();
+      assert.equal(body.spec.controller.u_min, 0, `PATCH ${JSON.stringify(body)}`);
+      await warning.waitFor({ state: 'hidden', timeout: 20_000 });
+      const plan = await debug(page, () => window.__quadlab.app.plan);
+      assert.ok(plan.u.every((u) => u.every((v) => v >= 0)), 'the limited plan asks for no negative thrust');
+      assert.equal(await debug(page, () => window.__quadlab.params.limits), true, 'the panel shows the limits on');
+    });
+  });
+
+  test('number boxes show a sensible precision: the flip\'s θ target is not a cut-off 3.14159…', async () => {
+    await withPage('#scenario=flip', async (page) => {
+      await controller(page, 'segment').locator('select').selectOption({ label: '2: steps 400–500' });
+      const theta = await debug(page, () => window.__quadlab.params.targetTheta);
+      assert.ok(Math.abs(theta * 1000 - Math.round(theta * 1000)) > 1e-6, `the target θ ${theta} has more than 3 decimals`);
+      const shown = await controller(page, 'θ (rad)').locator('input').inputValue();
+      assert.equal(shown, theta.toFixed(3), `the θ box reads "${shown}"`);
+      for (const label of ['x (m)', 'y (m)', 'u min (N)', 'u max (N)']) {
+        const value = await controller(page, label).locator('input').inputValue();
+        assert.match(value, /^-?\d+(\.\d{1,2})?$/, `${label} reads "${value}"`);
+      }
+    });
+  });
+
+  test('charts: y-axis titles with units; LQR\'s cost panel says why it is empty; one re-plan is not 0…100', async () => {
+    await withPage('#scenario=hover', async (page) => {
+      const titles = async (id) => (await debug(page, () => window.__quadlab.axisTitles()))[id];
+      assert.deepEqual(await titles('position'), [null, 'position (m)']);
+      assert.deepEqual(await titles('attitude'), [null, 'θ (rad)']);
+      assert.deepEqual(await titles('velocity'), [null, 'm/s, rad/s']);
+      assert.deepEqual(await titles('thrust'), [null, 'thrust (N)']);
+      const note = page.locator('#chart-cost .chart-note');
+      await note.waitFor({ state: 'visible', timeout: 5000 });
+      assert.match(await note.textContent(), /^No iterations: LQR is solved in closed form/);
+      assert.equal(await page.locator('#chart-cost .uplot').isVisible(), false, 'the empty chart is hidden');
+      await page.waitForFunction(() => window.__quadlab.plotLengths().solves === 1, null, { timeout: 5000 });
+      const [x0, x1] = (await debug(page, () => window.__quadlab.plotRanges())).solves;
+      assert.ok(x0 >= 0 && x0 < 1 && x1 > 1 && x1 <= 3, `one re-plan on an x axis ${x0}…${x1}`);
+      await page.locator('#charts').screenshot({ path: screenshotPath('charts-lqr') });
+
+      await selectOption(page, 'controller', 'ilqr');
+      await note.waitFor({ state: 'hidden', timeout: 5000 });
+      assert.ok(await page.locator('#chart-cost .uplot').isVisible(), 'iLQR shows its cost chart');
+      assert.deepEqual(await titles('cost'), [null, 'cost']);
     });
   });
 
@@ -322,11 +449,67 @@ describe('quadlab dashboard', () => {
     });
   });
 
+  test('at 1280×720 and 1024×768 the non-convergence toast and the thrust warning cover no chart and no control', async () => {
+    const spec = encodeURIComponent(JSON.stringify({ controller: { max_iterations: 1 } }));
+    await withPage(`#scenario=flip&spec=${spec}`, async (page) => {
+      const toast = page.locator('#toasts .toast-warn', { hasText: 'did not converge' });
+      await toast.waitFor({ timeout: 5000 });
+      await page.locator('#thrust-warning').waitFor({ state: 'visible', timeout: 5000 });
+      const overlap = (a, b) => a.x < b.x + b.width && b.x < a.x + a.width && a.y < b.y + b.height && b.y < a.y + a.height;
+      for (const size of [{ width: 1280, height: 720 }, { width: 1024, height: 768 }]) {
+        await page.setViewportSize(size);
+        await sleep(300);
+        await page.screenshot({ path: screenshotPath(`toast-${size.width}x${size.height}`) });
+        const boxes = {};
+        for (const sel of ['#toasts .toast-warn', '#thrust-warning', '#charts', '#controls', '#statusbar', '#scene']) {
+          boxes[sel] = await page.locator(sel).first().boundingBox();
+        }
+        for (const note of ['#toasts .toast-warn', '#thrust-warning']) {
+          for (const other of ['#charts', '#controls', '#statusbar']) {
+            assert.ok(!overlap(boxes[note], boxes[other]), `${size.width}×${size.height}: ${note} covers ${other}`);
+          }
+          const [b, sc] = [boxes[note], boxes['#scene']];
+          assert.ok(b.x >= sc.x && b.x + b.width <= sc.x + sc.width + 1, `${size.width}×${size.height}: ${note} leaves the scene`);
+        }
+        assert.ok(!overlap(boxes['#toasts .toast-warn'], boxes['#thrust-warning']), 'the toast covers the warning');
+      }
+      await toast.locator('button').click();
+      await toast.waitFor({ state: 'detached', timeout: 2000 });
+    });
+  });
+
+  test('at 1024×768 and 1280×720 the hint still says shift+click pushes, and the run pill is whole', async () => {
+    await withPage('#scenario=flip', async (page) => {
+      for (const size of [{ width: 1024, height: 768 }, { width: 1280, height: 720 }]) {
+        await page.setViewportSize(size);
+        await sleep(300);
+        const m = await debug(page, () => {
+          const hint = document.querySelector('.hint');
+          const probe = document.createElement('span');
+          probe.style.cssText = 'position:absolute;visibility:hidden;white-space:nowrap;font:inherit';
+          probe.textContent = 'shift+click: push';
+          hint.append(probe);
+          const need = probe.getBoundingClientRect().width;
+          probe.remove();
+          const run = document.querySelector('#status-run');
+          const bar = document.querySelector('#statusbar').getBoundingClientRect();
+          const h = hint.getBoundingClientRect();
+          return { need, shown: Math.min(h.right, bar.right) - h.left, runCut: run.scrollWidth > run.clientWidth + 1 };
+        });
+        assert.ok(m.shown >= m.need, `${size.width}×${size.height}: the hint shows ${m.shown.toFixed(0)} of the ${m.need.toFixed(0)} px "shift+click: push" needs`);
+        assert.equal(m.runCut, false, `${size.width}×${size.height}: the run pill is cut`);
+        await page.locator('#statusbar').screenshot({ path: screenshotPath(`statusbar-${size.width}`) });
+      }
+      await page.setViewportSize({ width: 1280, height: 720 });
+    });
+  });
+
   test('the layout fills 1280×720 and larger windows; charts resize', async () => {
     await withPage('#scenario=hover', async (page) => {
       const measure = () => debug(page, () => ({
         overflow: document.documentElement.scrollWidth > innerWidth || document.documentElement.scrollHeight > innerHeight,
-        charts: [...document.querySelectorAll('.chart')].map((c) => c.querySelector('canvas').getBoundingClientRect().width),
+        // The cost chart is hidden for LQR (a note in its place): its box then.
+        charts: [...document.querySelectorAll('.chart')].map((c) => (c.querySelector('.uplot:not([hidden]) canvas') ?? c).getBoundingClientRect().width),
         scene: document.querySelector('#scene canvas').getBoundingClientRect().width,
       }));
       const small = await measure();

@@ -10,7 +10,7 @@ import { targetPatch } from './target_drag.js';
 import { Session } from './session.js';
 import { RunLog } from './state.js';
 import { mergeSpec } from './spec.js';
-import { thrustLines } from './thrust.js';
+import { negativeThrust, negativeThrustText, thrustLines } from './thrust.js';
 import { specBounds } from './bounds.js';
 import { afterStartFailure } from './retry.js';
 import * as scene from './scene.js';
@@ -20,12 +20,20 @@ import * as status from './status.js';
 import { copyLink, linkedStart, readUrlState, writeUrlState } from './url.js';
 import { exportRun } from './export.js';
 import * as sweepPanel from './sweep_panel.js';
+import { keyCommand } from './keys.js';
 
 const log = new RunLog();
 let app = createApp();
 
 const session = new Session({
-  view: (view) => status.showRun(view, log.dropped),
+  view: (view) => {
+    // A PATCH's or command's answer is the newest run state: frames show it until the next status event.
+    const { spec: _spec, ...run } = view; // the run state without the spec
+    const changed = run.status !== app.run?.status;
+    app = { ...app, run };
+    status.showRun(run, log.dropped);
+    if (changed) refreshPlots();
+  },
   frame: onFrame,
   plan: onPlan,
   solver: (ev) => {
@@ -59,7 +67,8 @@ const session = new Session({
 
 function refreshPlots() {
   const live = app.run?.status === 'running' || app.run?.status === 'holding'; // the hold law flies too
-  plots.update({ log, live, limits: thrustLines(app.spec), cost: app.cost, solves: app.solves });
+  const controller = app.spec?.controller?.type ?? app.plan?.controller;
+  plots.update({ log, live, limits: thrustLines(app.spec), cost: app.cost, solves: app.solves, controller });
 }
 
 // After the log was cleared: an empty trail and charts.
@@ -86,6 +95,8 @@ function onPlan(plan) {
   if (plan.z?.length) scene.showPlan(plan);
   status.showSolver(plan);
   if (warning) status.toast('warn', warning);
+  const negative = negativeThrust(plan);
+  status.showThrustWarning(negative && negativeThrustText(negative), () => gui.limitThrust(0));
   refreshPlots();
 }
 
@@ -110,6 +121,7 @@ async function onFailure(err, what) {
 
 async function start(scenario, overrides, speed) {
   app = starting(app, { scenario, overrides, speed });
+  status.showThrustWarning(null);
   log.clear();
   redrawRun();
   let view;
@@ -127,6 +139,30 @@ async function start(scenario, overrides, speed) {
   scene.frame(specBounds(view.spec));
   showSpec(view.spec, { scenario, speed, fresh: true });
   writeUrlState(app);
+}
+
+async function runCommand(action) {
+  if (action === 'reset') log.markRestart();
+  const view = await session.command(action);
+  // Paused, the new run may send no step yet: drop the old one now.
+  if (view && action === 'reset' && log.afterResetAnswered(view.step)) redrawRun();
+}
+
+// Space, → and r (keys.js); a handled key does nothing else: a focused button (the panel's pause,
+// just clicked) would press itself on the space's keyup, so that keyup is swallowed too.
+let spaceTaken = false;
+function onKey(event) {
+  const action = keyCommand(event, app.run?.status);
+  if (!action || !session.id) return;
+  event.preventDefault();
+  if (event.key === ' ') spaceTaken = true;
+  runCommand(action);
+}
+
+function onKeyUp(event) {
+  if (event.key !== ' ' || !spaceTaken) return;
+  spaceTaken = false;
+  event.preventDefault();
 }
 
 // The Sweep tab takes the charts' place; a cell + seed opens as a new live session.
@@ -165,12 +201,7 @@ async function main() {
       refreshPlots();
     },
     speed: (speed) => session.patch({ speed }),
-    command: async (action) => {
-      if (action === 'reset') log.markRestart();
-      const view = await session.command(action);
-      // Paused, the new run may send no step yet: drop the old one now.
-      if (view && action === 'reset' && log.afterResetAnswered(view.step)) redrawRun();
-    },
+    command: runCommand,
     push: (impulse) => session.command('push', impulse),
     follow: scene.setFollow,
     exportRun: async (kind) => {
@@ -180,6 +211,9 @@ async function main() {
     copyLink: async () => status.toast('info', await copyLink()),
   });
   initSweep();
+  // Capture: lil-gui's buttons keep their keys from bubbling.
+  window.addEventListener('keydown', onKey, true);
+  window.addEventListener('keyup', onKeyUp, true);
   window.addEventListener('pagehide', () => {
     session.stop();
     sweepPanel.stop();
@@ -207,7 +241,7 @@ async function main() {
 window.__quadlab = {
   get app() { return app; },
   get sessionId() { return session.id; },
-  log, params: gui.params, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats, plotLengths: plots.lengths,
+  log, params: gui.params, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
 };
 
 main();
