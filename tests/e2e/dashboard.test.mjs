@@ -326,7 +326,7 @@ describe('quadlab dashboard', () => {
       await selectOption(page, 'speed', '1×');
       await clickButton(page, 'reset');
       const seen = [];
-      for (let i = 0; i < 40; i++) {
+      for (let i = 0; i < 70; i++) {
         const text = await pill.textContent();
         const speed = Number(text.match(/ ([\d.]+)× /)?.[1] ?? text.match(/ ([\d.]+)×$/)?.[1]);
         const rt = text.match(/real-time ×([\d.]+)/);

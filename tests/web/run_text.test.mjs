@@ -18,8 +18,8 @@ test('after a speed change the old window\'s factor is not shown next to the new
   watch = watchSpeed(watch, run(1, 0.99, { step: 300 }), 12_000);
   assert.equal(measuredFactor(watch, run(1, 0.99), 10_000 + SETTLE_MS), 0.99);
   // A status event whose step is behind the frames' does not restart the wait.
-  watch = watchSpeed(watch, run(1, 0.99, { step: 290 }), 13_000);
-  assert.equal(measuredFactor(watch, run(1, 0.99), 13_000), 0.99);
+  watch = watchSpeed(watch, run(1, 0.99, { step: 290 }), 10_000 + SETTLE_MS + 500);
+  assert.equal(measuredFactor(watch, run(1, 0.99), 10_000 + SETTLE_MS + 500), 0.99);
 });
 
 test('a paused run has no factor; resuming waits a window', () => {

@@ -1,11 +1,12 @@
 // The run pill's words, and when its measured real-time factor can be believed. The server measures
-// real_time_factor over ~1 s windows and sends it about once a second, so for up to ~2 s after a
-// speed change or a resume it still describes the run before: "1× · real-time ×0.25". The pill
-// leaves the factor out until a whole window has been flown since the change. (A reset changes
+// real_time_factor over ~1 s windows and sends it about once a second, so for up to ~3 s after a
+// speed change or a resume it still describes the run before: "1× · real-time ×0.25" (the window
+// holding the change ends up to 1 s after it, the first clean one 1 s later, and its status can
+// come up to 1 s after that). The pill leaves the factor out until a clean window has been sent. (A reset changes
 // neither; the step is no sign of one: a status event may carry a step older than the frames'.)
 import { trackingText } from './tracking.js';
 
-export const SETTLE_MS = 2200; // one measuring window (1 s) + one status period (1 s) + slack
+export const SETTLE_MS = 3500; // two measuring windows (2 s) + one status period (1 s) + slack
 
 export const newSpeedWatch = () => ({ speed: null, status: null, since: -Infinity });
 
