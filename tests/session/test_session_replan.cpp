@@ -182,15 +182,19 @@ TEST(SessionMpc, EveryStepAWindowStartsAheadOfTheVehicleAndAPushBendsIt) {
   StreamCursor cursor = pause_and_follow(*session);
   send(*session, SessionAction::reset);
   read_batch(*session, cursor);
-  const auto before = session->view().solves.completed;
+  // Each step waits for the next solve to finish, or 1 s when a late re-planner has folded two
+  // steps into one window. (Counting from the reset would then wait out every deadline after.)
+  const auto step_and_wait = [&] {
+    const auto done = session->view().solves.completed;
+    send(*session, SessionAction::step);
+    const auto deadline = SessionClock::now() + std::chrono::seconds(1);
+    while (session->view().solves.completed <= done && SessionClock::now() < deadline)
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return read_batch(*session, cursor);
+  };
   std::vector<int> starts;
   for (int i = 0; i < 20; ++i) {
-    send(*session, SessionAction::step);
-    // The re-planner answers within a moment; take what the stream has.
-    const auto deadline = SessionClock::now() + std::chrono::seconds(2);
-    while (session->view().solves.completed < before + i + 1 && SessionClock::now() < deadline)
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    StreamBatch b = read_batch(*session, cursor);
+    StreamBatch b = step_and_wait();
     if (b.plan) starts.push_back(b.plan->plan.start_step);
   }
   ASSERT_GE(starts.size(), 15u) << "MPC should re-plan at (nearly) every step";
@@ -199,18 +203,16 @@ TEST(SessionMpc, EveryStepAWindowStartsAheadOfTheVehicleAndAPushBendsIt) {
   EXPECT_GE(starts.back(), n - 1);  // never behind the vehicle by more than the step in progress
 
   // A push of 1 m/s in x: the next window starts from a state moving at ≈ 1 m/s.
+  // Stepping on without waiting would let the feedback slow the vehicle for as many steps as a
+  // slow (sanitized) build is late.
   send(*session, SessionAction::push, server::Vec3(1.0, 0.0, 0.0));
-  send(*session, SessionAction::step);
   std::shared_ptr<const server::FlightPlan> bent;
-  const auto deadline = SessionClock::now() + std::chrono::seconds(2);
-  while (!bent && SessionClock::now() < deadline) {
-    send(*session, SessionAction::step);
-    StreamBatch b = read_batch(*session, cursor);
+  for (int i = 0; i < 5 && !bent; ++i) {
+    StreamBatch b = step_and_wait();
     if (b.plan && b.plan->plan.start_step > n + 1) bent = b.plan;
   }
   ASSERT_TRUE(bent) << "no window after the push";
-  // (The feedback slows the vehicle in the steps before the window arrives: 0.74 m/s was seen
-  // under TSan; unpushed, vx stays within centimetres per second of 0.)
+  // (Unpushed, vx stays within centimetres per second of 0.)
   EXPECT_GT(bent->plan.z.front()[kVx], 0.5) << "the window did not start from the pushed state";
   // And it plans back: the window ends far nearer the origin than a coast at that speed would.
   const double window_s = static_cast<double>(bent->plan.u.size()) * spec.model.dt;
