@@ -15,6 +15,15 @@ option(QUADLAB_BUILD_BENCH "Build the Google Benchmark suites" ON)
 # Off by default: it measured no faster here and makes Eigen-heavy files compile ~1.8× slower.
 option(QUADLAB_NATIVE "Tune for this CPU (-march=native)" OFF)
 
+# Unity builds: each target compiles its sources in batches of 8 in one translation unit. The
+# header-first library (~25 s of -O2 a file that flies a plan) is then compiled once a batch, not
+# once a file: a fresh Release build with tests and benchmarks took 8 min on 2 cores, against
+# ~21 min file by file. Names at file scope must be unique within a target (shared test helpers
+# live in headers).
+option(QUADLAB_UNITY "Unity (jumbo) builds of every target" ON)
+set(CMAKE_UNITY_BUILD ${QUADLAB_UNITY})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+
 # scripts/test.sh --sanitize address,undefined | thread: instrumented builds of the C++ suites.
 set(QUADLAB_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...), e.g. address,undefined or thread")
 

@@ -10,12 +10,13 @@
 #include "quadlab/run.hpp"
 #include "flip_problem.hpp"
 #include "quadlab/scenarios.hpp"
+#include "dense_only.hpp"
 #include "quadlab/tvlqr.hpp"
 
 namespace {
 
 using namespace quadlab;
-constexpr double kPi = std::numbers::pi;
+using std::numbers::pi;
 
 // z₊ = A z + B u: the hover linearisation taken as the whole model.
 struct LinearModel {
@@ -100,7 +101,7 @@ TEST(Ilqr, VerticalReachesThePoseAndReturnsToRest) {
   const RunResult r = run(*scenario_spec("vertical"));
   EXPECT_EQ(r.plan.solver.status, SolveStatus::converged);
   const Vec6& z450 = r.trajectory.z[450];
-  EXPECT_NEAR(z450[kTheta], kPi / 2, 0.1);
+  EXPECT_NEAR(z450[kTheta], pi / 2, 0.1);
   EXPECT_LT(std::hypot(z450[kX] - 3.0, z450[kY] - 3.0), 0.35);
   EXPECT_LT(r.trajectory.z.back().head<6>().cwiseAbs().maxCoeff(), 0.05);
 }
@@ -109,7 +110,7 @@ TEST(Ilqr, FlipEndsUprightAtThreeZero) {
   const RunResult r = run(*scenario_spec("flip"));
   EXPECT_EQ(r.plan.solver.status, SolveStatus::converged);
   const Vec6& zN = r.trajectory.z.back();
-  EXPECT_NEAR(zN[kTheta], 2 * kPi, 0.05);
+  EXPECT_NEAR(zN[kTheta], 2 * pi, 0.05);
   EXPECT_LT(std::hypot(zN[kX] - 3.0, zN[kY]), 0.05);
 }
 
@@ -133,11 +134,7 @@ TEST(Ilqr, FlipFromZerosFindsTheSamePlanAsFromHover) {
 // The closed-form Euler path (EulerLqStage, sinθ/cosθ reused) against the dense path it replaced:
 // a wrapper that hides euler_step/euler_jacobians sends the same model down the dense LqStage
 // sweep, whose A and B test_model.cpp checks against finite differences.
-struct DenseOnly {
-  PlanarQuadrotor m;
-  Vec6 step(const Vec6& z, const Vec2& u) const { return m.step(z, u); }
-  Jacobians linearize(const Vec6& z, const Vec2& u) const { return m.linearize(z, u); }
-};
+using test::DenseOnly;
 
 TEST(Ilqr, ClosedFormEulerPathEqualsTheDensePath) {
   for (const bool limited : {false, true}) {
@@ -165,7 +162,7 @@ TEST(Ilqr, FlipWithThrustLimitsStaysInTheBoxAndStillFlips) {
   EXPECT_LE(r.metrics.u_max_seen, 10.0);
   EXPECT_GT(r.metrics.saturated_steps, 0);  // the limits are active, not decorative
   const Vec6& zN = r.trajectory.z.back();
-  EXPECT_NEAR(zN[kTheta], 2 * kPi, 0.05);
+  EXPECT_NEAR(zN[kTheta], 2 * pi, 0.05);
   EXPECT_LT(std::hypot(zN[kX] - 3.0, zN[kY]), 0.05);
   // The unconstrained plan asks for negative thrust, which is why the limits matter.
   EXPECT_LT(run(*scenario_spec("flip")).metrics.u_min_seen, 0.0);

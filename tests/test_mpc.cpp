@@ -12,7 +12,7 @@
 namespace {
 
 using namespace quadlab;
-constexpr double kPi = std::numbers::pi;
+using std::numbers::pi;
 
 Spec mpc_spec(const char* scenario) {
   Spec spec = *scenario_spec(scenario);
@@ -45,7 +45,7 @@ TEST(Mpc, BoxedFlipKeepsEveryControlInTheBoxAndLands) {
   }
   const Vec6& zN = r.trajectory.z.back();
   EXPECT_LT(std::hypot(zN[kX] - 3.0, zN[kY]), 0.1);
-  EXPECT_NEAR(zN[kTheta], 2 * kPi, 0.05);
+  EXPECT_NEAR(zN[kTheta], 2 * pi, 0.05);
   EXPECT_GT(r.mpc->replans, 0);
 }
 

@@ -8,6 +8,7 @@
 #include "quadlab/plan.hpp"
 #include "quadlab/run.hpp"
 #include "quadlab/scenarios.hpp"
+#include "dense_only.hpp"
 #include "quadlab/tvlqr.hpp"
 
 namespace {
@@ -95,11 +96,7 @@ TEST(Tvlqr, WithoutTheAffineTermTheCircleIsTrackedWorse) {
 // The closed-form Euler sweep (A, B and the defect formed inside the sweep) against the dense
 // LqStage sweep on the same circle: a wrapper that hides euler_step/euler_jacobians takes the
 // dense path.
-struct DenseOnly {
-  PlanarQuadrotor m;
-  Vec6 step(const Vec6& z, const Vec2& u) const { return m.step(z, u); }
-  Jacobians linearize(const Vec6& z, const Vec2& u) const { return m.linearize(z, u); }
-};
+using test::DenseOnly;
 
 TEST(Tvlqr, ClosedFormEulerSweepEqualsTheDenseSweep) {
   const Spec spec = *scenario_spec("circle");

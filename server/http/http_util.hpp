@@ -33,6 +33,9 @@ void send_error(httplib::Response& res, const ApiError& error);
 //   server.Post("/api/runs", bounded([](const httplib::Request& req, httplib::Response& res) {...}));
 httplib::Server::HandlerWithContentReader bounded(httplib::Server::Handler handler);
 
+// Retry-After of a 429 for a full table (sessions, sweeps): their slots free in seconds, not ms.
+inline constexpr const char* kRetryAfterSeconds = "5";
+
 // A solve that found no slot in the gate: 429 with Retry-After: 1.
 inline void require_slot(const SolveGate::Slot& slot, const SolveGate& gate, httplib::Response& res) {
   if (slot.ok()) return;

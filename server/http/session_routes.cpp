@@ -25,8 +25,6 @@ namespace {
 using nlohmann::json;
 namespace f = fields;
 
-constexpr const char* kRetryAfterSeconds = "5";
-
 // The spec of a session body sits under "spec": its fields are named from the body's root.
 ApiError under_spec(const ApiError& e) {
   return ApiError(e.status, e.code, e.what(), e.field.empty() ? "spec" : "spec." + e.field);

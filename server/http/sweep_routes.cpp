@@ -15,8 +15,6 @@ namespace {
 
 using nlohmann::json;
 
-constexpr const char* kRetryAfterSeconds = "5";
-
 std::shared_ptr<SweepJob> sweep_at(const httplib::Request& req, SweepManager& sweeps) {
   std::shared_ptr<SweepJob> job = sweeps.find(req.matches[1].str());
   if (!job) throw ApiError(404, ErrorCode::not_found, "no sweep \"" + req.matches[1].str() + "\"");

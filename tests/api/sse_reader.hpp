@@ -156,4 +156,14 @@ inline std::vector<SseEvent> of(const SseReader::Events& events, const std::stri
   return out;
 }
 
+// Every step of the stream's frame events, in order.
+inline std::vector<nlohmann::json> steps_of(const SseReader::Events& events) {
+  std::vector<nlohmann::json> steps;
+  for (const SseEvent& e : of(events, "frame")) {
+    const nlohmann::json frame = e.json();  // a range-for over e.json()["steps"] would outlive the temporary
+    for (const nlohmann::json& s : frame["steps"]) steps.push_back(s);
+  }
+  return steps;
+}
+
 }  // namespace quadlab::test

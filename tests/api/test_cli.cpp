@@ -1,10 +1,10 @@
 // The built `quadlab` binary: run, scenarios, the one-line errors, and agreement with the HTTP API.
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
 
+#include "cli_runner.hpp"
 #include "server_fixture.hpp"
 
 namespace quadlab::test {
@@ -12,34 +12,8 @@ namespace {
 
 using nlohmann::json;
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 // Runs `quadlab <args>` with `stdin_text` on standard input.
-CliResult cli(const std::string& args, const std::string& stdin_text = "") {
-  namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / ("quadlab-cli-" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  std::ofstream(dir / "in") << stdin_text;
-  const std::string command = std::string(QUADLAB_CLI_PATH) + " " + args + " < " + (dir / "in").string() + " > " +
-                              (dir / "out").string() + " 2> " + (dir / "err").string();
-  const int status = std::system(command.c_str());
-  CliResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(dir / "out");
-  r.err = slurp(dir / "err");
-  fs::remove_all(dir);
-  return r;
-}
+CliResult cli(const std::string& args, const std::string& stdin_text = "") { return run_quadlab(args, stdin_text); }
 
 void expect_one_line_error(const CliResult& r, const std::string& field) {
   EXPECT_EQ(r.exit_code, 2) << r.err;

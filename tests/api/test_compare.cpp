@@ -1,9 +1,8 @@
 // POST /api/compare and `quadlab compare`: every variant flies the listed pushes (read back from
 // each run's own states), the table is each run's metrics, and bad documents name the field.
-#include <array>
-#include <cstdio>
 
 #include "quadlab/model.hpp"
+#include "cli_runner.hpp"
 #include "server_fixture.hpp"
 
 namespace quadlab::test {
@@ -129,39 +128,25 @@ TEST_F(ServerTest, BadComparisonsNameTheField) {
   }
 }
 
-std::string run_cli(const std::string& args, const std::string& input, int& exit_code) {
-  const std::string path = testing::TempDir() + "quadlab-compare-" + std::to_string(::getpid()) + ".json";
-  std::FILE* f = std::fopen(path.c_str(), "w");
-  std::fputs(input.c_str(), f);
-  std::fclose(f);
-  std::FILE* p = ::popen((std::string(QUADLAB_CLI_PATH) + " compare " + path + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = ::pclose(p);
-  exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::remove(path.c_str());
-  return out;
-}
-
 TEST_F(ServerTest, CliCompareIsTheApiComparison) {
   const json doc = three_controllers();
-  int code = -1;
-  const json cli = json::parse(run_cli("--format json", doc.dump(), code));
-  EXPECT_EQ(code, 0);
+  const CliResult as_json = run_quadlab("compare - --format json", doc.dump());
+  EXPECT_EQ(as_json.exit_code, 0) << as_json.err;
+  const json cli = json::parse(as_json.out);
   const json api = body_json(post_json(cli_, "/api/compare", doc));
   EXPECT_EQ(cli["table"], api["table"]);
   EXPECT_EQ(cli["pushes"], api["pushes"]);
 
-  const std::string table = run_cli("", doc.dump(), code);
-  EXPECT_EQ(code, 0);
+  const CliResult as_table = run_quadlab("compare -", doc.dump());
+  EXPECT_EQ(as_table.exit_code, 0) << as_table.err;
+  const std::string& table = as_table.out;
   EXPECT_EQ(std::count(table.begin(), table.end(), '\n'), 4) << table;  // a header and three variants
   EXPECT_EQ(table.rfind("variant", 0), 0u) << table;
   EXPECT_NE(table.find("\nTV-LQR "), std::string::npos) << table;
 
-  const std::string bad = run_cli("", R"({"variants": []})", code);
-  EXPECT_EQ(code, 2);
-  EXPECT_EQ(bad.rfind("error: variants: ", 0), 0u) << bad;
+  const CliResult bad = run_quadlab("compare -", R"({"variants": []})");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_EQ(bad.err.rfind("error: variants: ", 0), 0u) << bad.err;
 }
 
 }  // namespace

@@ -1,11 +1,11 @@
 // Bodies and spec files no real client sends: 100k nested arrays in any typed field, a NUL byte,
 // a spec "file" that is a directory or endless. Each used to crash (SIGSEGV, exit 139) or hang.
-#include <sys/wait.h>
 
 #include <cstdlib>
 #include <fstream>
 
 #include "json_parse.hpp"
+#include "cli_runner.hpp"
 #include "server_fixture.hpp"
 #include "session_helpers.hpp"
 
@@ -126,18 +126,12 @@ TEST_F(ServerTest, NulCharacterInAStringIsNamedNotCut) {
 
 struct Exit {
   int code = -1;
-  std::string err;
+  std::string err;  // the first line of standard error
 };
 
 Exit run_cli(const std::string& args) {
-  const std::string err_path = std::filesystem::temp_directory_path() / ("quadlab-hard-" + std::to_string(::getpid()));
-  const int status = std::system((std::string(QUADLAB_CLI_PATH) + " " + args + " > /dev/null 2> " + err_path).c_str());
-  Exit e;
-  e.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  std::ifstream in(err_path);
-  std::getline(in, e.err);
-  std::filesystem::remove(err_path);
-  return e;
+  const CliResult r = run_quadlab(args);
+  return {r.exit_code, first_line(r.err)};
 }
 
 TEST(CliHardening, DeepSpecFileIsExit2NamingTheField) {

@@ -30,15 +30,6 @@ int pause(httplib::Client& cli, const std::string& id) {
   return get_view(cli, id)["step"].get<int>();
 }
 
-std::vector<json> steps_of(const SseReader::Events& events) {
-  std::vector<json> steps;
-  for (const SseEvent& e : of(events, "frame")) {
-    const json frame = e.json();
-    for (const json& s : frame["steps"]) steps.push_back(s);
-  }
-  return steps;
-}
-
 // Every column has `count` entries and n runs 0..count-1.
 void expect_contiguous_from_zero(const json& r) {
   const std::size_t count = r["count"].get<std::size_t>();

@@ -22,15 +22,6 @@ class SessionStreamTest : public ServerTest {
 };
 
 // All steps of the frames in `events`, in order.
-std::vector<json> steps_of(const SseReader::Events& events) {
-  std::vector<json> steps;
-  for (const SseEvent& e : of(events, "frame")) {
-    const json frame = e.json();  // a range-for over e.json()["steps"] would outlive the temporary
-    for (const json& s : frame["steps"]) steps.push_back(s);
-  }
-  return steps;
-}
-
 // What the server counts, not what a client's clock sees (the frame rate and the realtime factor
 // are figures of tests/load/load.py): every simulated step exactly once, in order, dt apart in
 // simulated time, and the status event's own step and time agreeing with the frames.

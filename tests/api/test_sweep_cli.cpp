@@ -1,7 +1,6 @@
 // `quadlab sweep` and `quadlab sweep merge`, through the built binary: determinism across --jobs and
 // shards, rows against `quadlab run` (an independent whole run), aggregates recomputed here from
 // the rows, and bad sweep files named by field.
-#include <sys/wait.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,22 +12,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_runner.hpp"
+
 namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using quadlab::test::CliResult;
+using quadlab::test::slurp;
 
 class SweepCli : public ::testing::Test {
  protected:
@@ -46,16 +38,7 @@ class SweepCli : public ::testing::Test {
     return file(name);
   }
 
-  CliResult cli(const std::string& args) const {
-    const std::string command = std::string(QUADLAB_CLI_PATH) + " " + args + " < /dev/null > " + file("out").string() +
-                                " 2> " + file("err").string();
-    const int status = std::system(command.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(file("out"));
-    r.err = slurp(file("err"));
-    return r;
-  }
+  CliResult cli(const std::string& args) const { return quadlab::test::run_quadlab(args); }
 
   fs::path dir_;
 };

@@ -48,7 +48,7 @@ json post_sweep(httplib::Client& cli, const json& doc, int status = 202) {
   return body_json(res);
 }
 
-json get_view(httplib::Client& cli, const std::string& id) {
+json get_sweep(httplib::Client& cli, const std::string& id) {
   return body_json(cli.Get(("/api/sweeps/" + id).c_str()));
 }
 
@@ -56,10 +56,10 @@ json get_view(httplib::Client& cli, const std::string& id) {
 template <class Pred>
 json wait_view(httplib::Client& cli, const std::string& id, Pred pred, std::chrono::seconds timeout = std::chrono::seconds(20)) {
   const auto deadline = Clock::now() + timeout;
-  json view = get_view(cli, id);
+  json view = get_sweep(cli, id);
   while (!pred(view) && Clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    view = get_view(cli, id);
+    view = get_sweep(cli, id);
   }
   return view;
 }
@@ -178,7 +178,7 @@ TEST(Sweeps, EventsShowProgressEveryCellAndTheEnd) {
     EXPECT_EQ(e["aggregates"]["cells"].size(), static_cast<std::size_t>(kCells));
     EXPECT_EQ(reader->events().back().event, "end");
   }
-  EXPECT_EQ(of(events.events(), "end")[0].json()["aggregates"], get_view(cli, id)["aggregates"]);
+  EXPECT_EQ(of(events.events(), "end")[0].json()["aggregates"], get_sweep(cli, id)["aggregates"]);
 }
 
 TEST(Sweeps, DeleteCancelsAtOnceAndRemovesTheRows) {
@@ -240,14 +240,14 @@ TEST(Sweeps, RunsAreAnsweredWhileASweepHoldsEverySlot) {
   const auto deadline = Clock::now() + std::chrono::seconds(5);
   while (gate.batch() < gate.limit() && Clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ASSERT_EQ(gate.batch(), gate.limit());
-  const long long before = get_view(cli, id)["done"];
+  const long long before = get_sweep(cli, id)["done"];
   for (int i = 0; i < 10; ++i) {
     const auto res = post_json(cli, "/api/runs", {{"horizon", 100}});
     ASSERT_TRUE(res);
     EXPECT_EQ(res->status, 200) << res->body.substr(0, 200);
   }
   EXPECT_GT(wait_view(cli, id, [&](const json& v) { return v.value("done", 0LL) > before; })["done"].get<long long>(), before);
-  EXPECT_TRUE(is_state(get_view(cli, id), "running"));
+  EXPECT_TRUE(is_state(get_sweep(cli, id), "running"));
   EXPECT_EQ(cli.Delete(("/api/sweeps/" + id).c_str())->status, 204);
 }
 
@@ -269,7 +269,7 @@ TEST(Sweeps, FinishedSweepsAreEvictedAndPastTheCapIs429) {
     const std::string c = c_created["id"];
     expect_error(cli.Get(("/api/sweeps/" + a).c_str()), 404, "not_found", nullptr);
     EXPECT_TRUE(is_state(wait_view(cli, b, [](const json& v) { return is_state(v, "running"); }), "running"));
-    EXPECT_TRUE(is_state(get_view(cli, c), "queued"));  // one runs at a time
+    EXPECT_TRUE(is_state(get_sweep(cli, c), "queued"));  // one runs at a time
 
     const auto refused = post_json(cli, "/api/sweeps", small);  // both kept ones are unfinished
     expect_error(refused, 429, "too_many_requests", nullptr);
