@@ -89,15 +89,23 @@ inline Trajectory simulate(const PlanarQuadrotor& model, const Policy& policy, c
   return tr;
 }
 
+// ‖(x, y) − (x, y)_des‖²: the metrics keep squares and take one root at the end (sqrt is monotone
+// and correctly rounded, so √max e² = max √e²), which keeps a sweep's per-step work small.
+inline double position_error_sq(const Vec6& z, const Vec6& z_des) {
+  const double dx = z[kX] - z_des[kX], dy = z[kY] - z_des[kY];
+  return dx * dx + dy * dy;
+}
+
 inline Metrics evaluate(const Trajectory& tr, const Problem& problem) {
   Metrics m;
   m.cost = problem.cost(tr.z, tr.u);
-  double sum_sq = 0.0;
+  double sum_sq = 0.0, max_sq = 0.0;
   for (std::size_t n = 0; n < tr.z.size(); ++n) {
-    const double e = std::hypot(tr.z[n][kX] - tr.z_des[n][kX], tr.z[n][kY] - tr.z_des[n][kY]);
-    m.max_position_error = std::max(m.max_position_error, e);
-    sum_sq += e * e;
+    const double e2 = position_error_sq(tr.z[n], tr.z_des[n]);
+    max_sq = std::max(max_sq, e2);
+    sum_sq += e2;
   }
+  m.max_position_error = std::sqrt(max_sq);
   m.rms_position_error = std::sqrt(sum_sq / static_cast<double>(tr.z.size()));
   m.final_state = tr.z.back();
   m.u_min_seen = INFINITY;

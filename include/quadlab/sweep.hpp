@@ -89,13 +89,13 @@ inline SweepRow fly_row(const Spec& spec, const Plan& plan, int cell, std::uint6
   const int N = plan.policy.size();
   Pushes pushes(d);
   constexpr double kAtLimit = 1e-9;  // as evaluate() counts a rotor at its limit
-  double J = 0.0, sum_sq = 0.0, max_e = 0.0, u_lo = INFINITY, u_hi = -INFINITY;
+  double J = 0.0, sum_sq = 0.0, max_sq = 0.0, u_lo = INFINITY, u_hi = -INFINITY;
   int saturated = 0;
   bool in_range = true;
   const auto track = [&](int n, const Vec6& z) {
-    const double e = std::hypot(z[kX] - p.z_des[n][kX], z[kY] - p.z_des[n][kY]);
-    max_e = std::max(max_e, e);
-    sum_sq += e * e;
+    const double e2 = position_error_sq(z, p.z_des[n]);
+    max_sq = std::max(max_sq, e2);
+    sum_sq += e2;
     in_range = in_range && in_state_range(z);
   };
   Vec6 z = spec.initial_state;
@@ -116,11 +116,11 @@ inline SweepRow fly_row(const Spec& spec, const Plan& plan, int cell, std::uint6
   row.cell = cell;
   row.seed = seed;
   row.cost = detail::finite_or_inf(J);
-  row.max_position_error = detail::finite_or_inf(max_e);
+  row.max_position_error = detail::finite_or_inf(std::sqrt(max_sq));
   row.rms_position_error = detail::finite_or_inf(std::sqrt(sum_sq / static_cast<double>(N + 1)));
   row.max_abs_u = detail::finite_or_inf(std::max(std::abs(u_lo), std::abs(u_hi)));
   row.saturated_steps = saturated;
-  row.final_error = detail::finite_or_inf(std::hypot(z[kX] - p.z_des[N][kX], z[kY] - p.z_des[N][kY]));
+  row.final_error = detail::finite_or_inf(std::sqrt(position_error_sq(z, p.z_des[N])));
   row.lost = !(row.max_position_error <= settings.lost_distance) || !in_range;
   row.success = !row.lost && row.final_error < settings.success_tolerance;
   row.status = plan.solver.status;
@@ -148,7 +148,7 @@ inline SweepRow run_row(const Spec& spec, int cell, std::uint64_t seed, const Sw
   row.saturated_steps = m.saturated_steps;
   const Vec6& z = tr.z.back();
   const Vec6& z_des = tr.z_des.back();
-  row.final_error = detail::finite_or_inf(std::hypot(z[kX] - z_des[kX], z[kY] - z_des[kY]));
+  row.final_error = detail::finite_or_inf(std::sqrt(position_error_sq(z, z_des)));
   row.lost = !(row.max_position_error <= settings.lost_distance) || !in_range;
   row.success = !row.lost && row.final_error < settings.success_tolerance;
   row.status = r.plan.solver.status;
