@@ -44,6 +44,7 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--web-root", serve.web_root, "The built web app")->capture_default_str();
   serve_cmd->add_option("--max-sessions", serve.max_sessions, "Live-session limit")->capture_default_str()->check(CLI::Range(1, 1024));
   serve_cmd->add_option("--threads", serve.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 1024));
+  serve_cmd->add_option("--sweep-dir", serve.sweep_dir, "Folder for sweep rows (default: the temp folder)");
 
   try {
     app.parse(argc, argv);

@@ -53,6 +53,7 @@ struct ServeOptions {
   std::string web_root = "web/dist";
   int max_sessions = 32;
   int threads = 64;
+  std::string sweep_dir;  // where sweep rows go; empty: the system's temp folder
 };
 
 // quadlab serve: until SIGINT or SIGTERM.

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
+#include <memory>
 #include <thread>
 
 #include "app.hpp"
@@ -28,6 +29,7 @@ AppConfig app_config(const ServeOptions& o) {
   config.web_root = o.web_root;
   config.sessions.max_sessions = static_cast<std::size_t>(o.max_sessions);
   config.threads = o.threads;
+  config.sweep_dir = o.sweep_dir;
   return config;
 }
 
@@ -39,7 +41,18 @@ int serve_command(const ServeOptions& o) {
   const sigset_t signals = stop_signals();
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  App app(app_config(o));
+  if (!o.sweep_dir.empty() && !std::filesystem::is_directory(o.sweep_dir)) {
+    std::fprintf(stderr, "error: --sweep-dir: not a folder: %s\n", o.sweep_dir.c_str());
+    return kExitBadInput;
+  }
+  std::unique_ptr<App> made;
+  try {
+    made = std::make_unique<App>(app_config(o));
+  } catch (const std::filesystem::filesystem_error& e) {  // the sweep rows folder
+    std::fprintf(stderr, "error: --sweep-dir: cannot make the rows folder: %s\n", e.code().message().c_str());
+    return kExitBadInput;
+  }
+  App& app = *made;
   const int port = o.port == 0 ? app.http().bind_to_any_port(o.host) : (app.http().bind_to_port(o.host, o.port) ? o.port : -1);
   if (port <= 0) {
     std::fprintf(stderr, "error: --port: cannot listen on %s:%d\n", o.host.c_str(), o.port);

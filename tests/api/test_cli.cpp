@@ -50,6 +50,9 @@ TEST(Cli, UnknownScenarioAndBadFlagsFail) {
   EXPECT_NE(cli("run").exit_code, 0);
   EXPECT_NE(cli("fly hover").exit_code, 0);
   EXPECT_NE(cli("run hover --seed -3").exit_code, 0);
+  // serve checks its rows folder before it listens (a sweep would fail only later).
+  expect_one_line_error(cli("serve --port 0 --sweep-dir /nonexistent/rows"), "--sweep-dir");
+  expect_one_line_error(cli("serve --port 0 --sweep-dir " + std::string(QUADLAB_CLI_PATH)), "--sweep-dir");
 }
 
 TEST(Cli, SpecFileMergesOverTheScenarioAndFlagsOverBoth) {

@@ -214,6 +214,30 @@ TEST(Sweeps, DeleteCancelsAtOnceAndRemovesTheRows) {
   EXPECT_EQ(job->snapshot().done, stopped.done);
 }
 
+// quadlab serve --sweep-dir: the rows folder is made under it and removed with the server.
+TEST(Sweeps, RowsGoUnderTheSweepDirAndLeaveWithTheServer) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("quadlab-sweep-dir-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  fs::path folder;
+  {
+    auto config = sweep_config();
+    config.sweep_dir = dir.string();
+    TestServer server(config);
+    httplib::Client cli = server.client();
+    folder = server.app().sweeps().folder();
+    EXPECT_EQ(folder.parent_path(), dir);
+    const std::string id = post_sweep(cli, {{"base", hover_base(100)}, {"seeds", 4}})["id"];
+    EXPECT_TRUE(is_state(wait_view(cli, id, [](const json& v) { return is_state(v, "done"); }), "done"));
+    const std::shared_ptr<server::SweepJob> job = server.app().sweeps().find(id);
+    ASSERT_TRUE(job);
+    EXPECT_EQ(job->rows_path().parent_path(), folder);
+    EXPECT_TRUE(fs::exists(job->rows_path()));
+  }
+  EXPECT_FALSE(fs::exists(folder));
+  fs::remove_all(dir);
+}
+
 TEST_F(ServerTest, SweepBadDocumentsAre422NamingTheField) {
   expect_error(post_json(cli_, "/api/sweeps", {{"base", json::object()}, {"seeds", 0}}), 422, "invalid_field", "seeds");
   expect_error(post_json(cli_, "/api/sweeps", {{"seeds", 3}}), 422, "invalid_field", "base");
