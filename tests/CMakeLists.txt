@@ -29,6 +29,11 @@ if(QUADLAB_BUILD_SERVER)
   # A one-node Slurm cluster runs a 4-shard sweep (scripts/slurm-sweep.sh); skipped without slurm.
   add_test(NAME slurm_sweep COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/test_slurm_sweep.sh $<TARGET_FILE:quadlab>)
   set_tests_properties(slurm_sweep PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 180 RUN_SERIAL TRUE)
+  if(NOT QUADLAB_SANITIZE)  # sanitizers bring their own allocator: its RSS says nothing of glibc's
+    # The server gives back the memory of its biggest answers (issue 7, item 10).
+    add_test(NAME response_memory COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/load/response_memory.py $<TARGET_FILE:quadlab>)
+    set_tests_properties(response_memory PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
+  endif()
   add_test(NAME server_layers COMMAND ${CMAKE_COMMAND} -DSERVER=${PROJECT_SOURCE_DIR}/server
            -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
 endif()

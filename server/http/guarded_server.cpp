@@ -1,5 +1,7 @@
 #include "guarded_server.hpp"
 
+#include <malloc.h>
+
 #include <condition_variable>
 #include <deque>
 #include <functional>
@@ -19,6 +21,13 @@ thread_local Connection* current_connection = nullptr;
 thread_local ConnectionPool* current_pool = nullptr;
 thread_local bool reject_connection = false;
 thread_local ConnectionClock::time_point serving_since;
+thread_local bool trim_after_request = false;
+
+// A whole run's response is megabytes of JSON built from many small blocks. glibc keeps freed
+// blocks in the arena of the thread that freed them, and 64 workers touch up to 16 arenas: 24
+// runs of 7 MB left 551 MB resident (and growing each round) before the server trimmed after
+// such responses.
+constexpr std::size_t kTrimAfterBytes = std::size_t{1} << 20;
 
 // httplib reads and writes a request through this: first what the waiting room read ahead, then
 // the socket, never past the request's deadline or its byte limit.
@@ -174,6 +183,7 @@ GuardedServer::GuardedServer(int threads, ConnectionLimits limits) : threads_(th
     const bool unreadable = res.status == 400 || res.status == 413 || res.status == 414;
     if (current_connection != nullptr && (unreadable || res.get_header_value("Connection") == "close"))
       current_connection->close_after = true;
+    trim_after_request = res.body.size() >= kTrimAfterBytes;
     if (access_log_) access_log_(req, res);
   });
 }
@@ -199,6 +209,10 @@ bool GuardedServer::serve_one(Connection& c, bool last) {
   bool connection_closed = false;
   const bool written = process_request(stream, last, connection_closed, nullptr);
   current_connection = nullptr;
+  if (trim_after_request) {  // the request and response are gone now: give their pages back
+    trim_after_request = false;
+    ::malloc_trim(0);
+  }
   return written && !connection_closed && !c.close_after && !last;
 }
 
