@@ -28,3 +28,10 @@ test('flip: segment targets (0, 0), (1.5, 3), (3, 0); and a schedule that is not
 test('a setpoint below-right of the start: x from the start, y from the target', () => {
   assert.deepEqual(specBounds(spec({ start: at(-0.5, 1), reference: { type: 'setpoint', target: at(2, -1) } })), [-0.5, -1, 2, 1]);
 });
+
+test('a saved run: the box of every flown position, non-finite ones (null) left out', async () => {
+  const { runBounds } = await import('../../web/src/bounds.js');
+  const log = { z: [[0, 1.5, null, 3], [], [0, 3, 2, null]] };
+  assert.deepEqual(runBounds(log), [0, 0, 3, 3]);
+  assert.deepEqual(runBounds({ z: [[null], [], [null]] }), [-1, -1, 1, 1], 'nothing finite: a 2 m box');
+});

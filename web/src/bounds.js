@@ -11,3 +11,11 @@ export function specBounds(spec) {
   const ys = points.map((p) => p[1]);
   return [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)];
 }
+
+/** [xMin, yMin, xMax, yMax] (m) around every position flown in a log (a saved run opened for replay). */
+export function runBounds(log) {
+  const finite = (column) => column.filter((v) => Number.isFinite(v));
+  const [xs, ys] = [finite(log.z[0]), finite(log.z[2])];
+  if (!xs.length || !ys.length) return [-1, -1, 1, 1];
+  return [Math.min(...xs), Math.min(...ys), Math.max(...xs), Math.max(...ys)];
+}
