@@ -61,6 +61,34 @@ const charts = new Map(); // id → {plot, box}
 let model = null;
 let frameRequested = false;
 let drawn = { version: -1, live: null, cost: -1, solves: -1 };
+let cursorT = null; // the replayed t: a line on every time chart (null: none)
+let cursorMoved = false;
+const cursorsDrawn = {}; // id → {t, x (CSS px from the canvas's left)} as last drawn, for tests
+let hover = () => {};
+const CURSOR = '#ffffff'; // no series is white
+
+// The replay cursor: a vertical line at cursorT across the plotting area, after uPlot drew.
+function drawCursor(id, u) {
+  const { left, top, width, height } = u.bbox;
+  // On a whole canvas pixel: a 2 px line then covers two pixel columns fully, not three in part.
+  const x = cursorT === null ? NaN : Math.round(u.valToPos(cursorT, 'x', true));
+  if (!(x >= left && x <= left + width)) {
+    delete cursorsDrawn[id];
+    return;
+  }
+  const ctx = u.ctx;
+  ctx.save();
+  ctx.strokeStyle = CURSOR;
+  ctx.setLineDash([]); // the reference series leave their dash and alpha set
+  ctx.globalAlpha = 1;
+  ctx.lineWidth = 2 * uPlot.pxRatio; // uPlot 1.6 keeps the ratio on the class, not the chart
+  ctx.beginPath();
+  ctx.moveTo(x, top);
+  ctx.lineTo(x, top + height);
+  ctx.stroke();
+  ctx.restore();
+  cursorsDrawn[id] = { t: cursorT, x: x / uPlot.pxRatio };
+}
 
 function makeChart(box, options, data) {
   const plot = new uPlot({ ...options, width: box.clientWidth, height: 100 }, data, box);
@@ -80,11 +108,15 @@ export function init(root) {
     const options = {
       scales: { x: { time: false }, y: { range: yRange } },
       cursor: { sync: { key: SYNC_KEY } },
+      hooks: { draw: [(u) => drawCursor(chart.id, u)] },
       axes: [AXIS, { ...AXIS, ...TITLE, label: chart.unit, size: 44, values: ticks }],
       series: [{ label: 't (s)', value: (u, v) => (v == null ? '–' : v.toFixed(2)) }, ...chart.series],
     };
     const empty = [[], ...chart.series.map(() => [])];
-    charts.set(chart.id, { plot: makeChart(box, options, empty), chart });
+    const plot = makeChart(box, options, empty);
+    // Hovering a chart reports its t (the replay moves there); offsetX is within the plotting area.
+    plot.over.addEventListener('mousemove', (e) => hover(plot.posToVal(e.offsetX, 'x')));
+    charts.set(chart.id, { plot, chart });
   }
   charts.set('cost', {
     plot: makeChart(root.querySelector('#chart-cost'), {
@@ -123,13 +155,31 @@ export function init(root) {
  */
 export function update(next) {
   model = next;
+  requestDraw();
+}
+
+function requestDraw() {
   if (frameRequested) return;
   frameRequested = true;
   requestAnimationFrame(draw);
 }
 
+/** The replay cursor at t (s) on every time chart, or none (null). */
+export function setCursorTime(t) {
+  if (t === cursorT) return;
+  cursorT = t;
+  cursorMoved = true;
+  requestDraw();
+}
+
+/** onT(t) is called with the t under the mouse while it moves over a time chart. */
+export function onHover(onT) {
+  hover = onT;
+}
+
 function draw() {
   frameRequested = false;
+  if (!model) return;
   const { log, live, limits, cost, solves, controller } = model;
   // LQR and TV-LQR do not iterate: a note says so in place of an empty cost chart.
   const { note, plot: costPlot } = charts.get('cost');
@@ -137,12 +187,18 @@ function draw() {
   note.hidden = !text;
   note.textContent = text ?? '';
   costPlot.root.hidden = Boolean(text);
-  if (log.version !== drawn.version || live !== drawn.live) {
+  // A saved run's log has its own version count: a change of log redraws too.
+  if (log !== drawn.log || log.version !== drawn.version || live !== drawn.live) {
     const tLast = log.length ? log.t[log.length - 1] : 0;
     const i0 = live ? log.indexAtTime(tLast - WINDOW_S) : 0;
     const t = log.t.slice(i0);
     for (const chart of TIME_CHARTS) charts.get(chart.id).plot.setData([t, ...chart.columns(log, i0, limits)]);
-    drawn = { ...drawn, version: log.version, live };
+    drawn = { ...drawn, version: log.version, live, log };
+    cursorMoved = false; // setData redrew the cursor too
+  }
+  if (cursorMoved) {
+    for (const chart of TIME_CHARTS) charts.get(chart.id).plot.redraw(false, false);
+    cursorMoved = false;
   }
   if (cost.version !== drawn.cost) {
     // A log scale cannot show cost ≤ 0 (an exact fit); drop such points.
@@ -170,3 +226,6 @@ export function xRanges() {
 export function lengths() {
   return Object.fromEntries([...charts].map(([id, { plot }]) => [id, plot.data[0].length]));
 }
+
+/** Each time chart's replay cursor as drawn ({t, x}), for tests. */
+export const cursors = () => structuredClone(cursorsDrawn);

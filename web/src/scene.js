@@ -184,10 +184,10 @@ const bg = new THREE.Color(COLORS.background);
 const trailColor = new THREE.Color(COLORS.trail);
 const mixed = new THREE.Color();
 
-/** The last TRAIL_POINTS flown positions, fading into the background with age. */
-export function showTrail(log) {
-  const count = Math.min(log.length, TRAIL_POINTS);
-  const start = log.length - count;
+/** The last TRAIL_POINTS positions flown up to step index `end` (excluded), fading with age. */
+export function showTrail(log, end = log.length) {
+  const count = Math.min(end, TRAIL_POINTS);
+  const start = end - count;
   const pos = trail.geometry.attributes.position;
   const col = trail.geometry.attributes.color;
   for (let i = 0; i < count; i++) {
@@ -291,6 +291,13 @@ export function worldToClient(x, y) {
   const p = new THREE.Vector3(x, y, 0).project(camera);
   return { x: rect.left + ((p.x + 1) / 2) * rect.width, y: rect.top + ((1 - p.y) / 2) * rect.height };
 }
+
+/** The vehicle as drawn: position (m), θ (rad) and thrust arrow lengths (m), for tests. */
+export const vehiclePose = () => ({
+  x: vehicle.position.x, y: vehicle.position.y, theta: vehicle.rotation.z,
+  arrows: arrows.map((a) => a.cone.position.y),
+  trailPoints: trail.geometry.drawRange.count,
+});
 
 export const stats = () => ({ ...counters, planPoints: planPath.length, planAllocations: planPath.allocations });
 
