@@ -29,3 +29,14 @@ test('no shortcut while typing in a field or with a modifier (ctrl+r reloads)', 
   assert.equal(keyCommand(key('r', { metaKey: true }), 'running'), null);
   assert.equal(typing(null), false);
 });
+
+test('while replaying: space plays or pauses, ← and → step; typing and modifiers are left alone', async () => {
+  const { replayKey } = await import('../../web/src/keys.js');
+  assert.equal(replayKey(key(' ')), 'toggle');
+  assert.equal(replayKey(key(' ', { repeat: true })), null);
+  assert.equal(replayKey(key('ArrowRight')), 'forward');
+  assert.equal(replayKey(key('ArrowLeft')), 'back');
+  assert.equal(replayKey(key('r')), null, 'r stays the live reset (keyCommand)');
+  assert.equal(replayKey(key(' ', { target: { tagName: 'INPUT' } })), null);
+  assert.equal(replayKey(key('ArrowRight', { ctrlKey: true })), null);
+});

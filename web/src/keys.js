@@ -1,4 +1,5 @@
-// Keyboard shortcuts: space pauses or resumes, → steps once while paused, r resets. Keys typed
+// Keyboard shortcuts: space pauses or resumes, → steps once while paused, r resets (while
+// replaying, space and the arrows drive the replay: replayKey). Keys typed
 // into a field (the panel's number boxes, the sweep's inputs) are the field's, never a shortcut.
 
 const TYPING = new Set(['INPUT', 'TEXTAREA', 'SELECT']);
@@ -15,5 +16,17 @@ export function keyCommand(event, status) {
   if (event.key === ' ') return event.repeat ? null : status === 'paused' ? 'resume' : 'pause';
   if (event.key === 'ArrowRight') return status === 'paused' ? 'step' : null;
   if (event.key === 'r' || event.key === 'R') return event.repeat ? null : 'reset';
+  return null;
+}
+
+/**
+ * While replaying, space plays or pauses the replay and ← / → step it; r still resets the live
+ * run (keyCommand). Returns 'toggle' | 'back' | 'forward' | null.
+ */
+export function replayKey(event) {
+  if (event.ctrlKey || event.metaKey || event.altKey || typing(event.target)) return null;
+  if (event.key === ' ') return event.repeat ? null : 'toggle';
+  if (event.key === 'ArrowRight') return 'forward';
+  if (event.key === 'ArrowLeft') return 'back';
   return null;
 }

@@ -1,6 +1,6 @@
 // Wires the page together: the URL's settings → a live session → its events into the run log,
 // the page state (app.js), the scene, the plots and the status bar; panel edits and dragged
-// targets → coalesced PATCHes.
+// targets → coalesced PATCHes; the timeline replays the run so far or a saved run (replay_view.js).
 import './style.css';
 import * as api from './api.js';
 import {
@@ -20,7 +20,8 @@ import * as status from './status.js';
 import { copyLink, linkedStart, readUrlState, writeUrlState } from './url.js';
 import { exportRun } from './export.js';
 import * as sweepPanel from './sweep_panel.js';
-import { keyCommand } from './keys.js';
+import { keyCommand, replayKey } from './keys.js';
+import * as replayView from './replay_view.js';
 
 const log = new RunLog();
 let app = createApp();
@@ -65,16 +66,31 @@ const session = new Session({
   },
 });
 
+// While replaying, the charts show the replayed run whole (its cursor at the shown t).
 function refreshPlots() {
-  const live = app.run?.status === 'running' || app.run?.status === 'holding'; // the hold law flies too
+  const shown = replayView.shownRun();
+  const live = !shown && (app.run?.status === 'running' || app.run?.status === 'holding'); // the hold law flies too
   const controller = app.spec?.controller?.type ?? app.plan?.controller;
-  plots.update({ log, live, limits: thrustLines(app.spec), cost: app.cost, solves: app.solves, controller });
+  const limits = thrustLines(shown ? shown.spec : app.spec);
+  plots.update({ log: shown?.log ?? log, live, limits, cost: app.cost, solves: app.solves, controller });
 }
 
 // After the log was cleared: an empty trail and charts.
 function redrawRun() {
-  scene.showTrail(log);
+  if (!replayView.replaying()) scene.showTrail(log);
   refreshPlots();
+}
+
+// Back from a replay: the live vehicle and trail (and, after a saved run, the session's model and reference).
+function showLive(afterFile) {
+  if (afterFile && app.spec) {
+    scene.setVehicleModel(app.spec.model.arm);
+    scene.showReference(app.spec);
+    scene.frame(specBounds(app.spec));
+  }
+  const last = log.last;
+  if (last) scene.showVehicle(last.z, last.u, last.zDes);
+  scene.showTrail(log);
 }
 
 function onFrame(frame) {
@@ -82,9 +98,13 @@ function onFrame(frame) {
   log.add(frame);
   const last = log.last;
   if (!last) return;
-  scene.showVehicle(last.z, last.u, last.zDes);
-  scene.showTrail(log);
+  // Recording goes on while replaying; only the scene keeps the replayed pose.
+  if (!replayView.replaying()) {
+    scene.showVehicle(last.z, last.u, last.zDes);
+    scene.showTrail(log);
+  }
   refreshPlots();
+  replayView.liveFrame();
   // Status events come about once a second; the clock in the bar follows the frames.
   if (app.run) status.showRun({ ...app.run, t: last.t, step: last.n }, log.dropped);
 }
@@ -104,7 +124,7 @@ function onPlan(plan) {
 function showSpec(spec, panel = {}) {
   app = { ...app, spec };
   gui.load(spec, panel);
-  scene.showReference(spec);
+  if (!replayView.showingFile()) scene.showReference(spec); // a saved run shows its own
   refreshPlots();
 }
 
@@ -135,7 +155,7 @@ async function start(scenario, overrides, speed) {
     return;
   }
   if (!view) return; // overtaken by a newer start
-  scene.setVehicleModel(view.spec.model.arm);
+  if (!replayView.showingFile()) scene.setVehicleModel(view.spec.model.arm);
   scene.frame(specBounds(view.spec));
   showSpec(view.spec, { scenario, speed, fresh: true });
   writeUrlState(app);
@@ -152,11 +172,25 @@ async function runCommand(action) {
 // just clicked) would press itself on the space's keyup, so that keyup is swallowed too.
 let spaceTaken = false;
 function onKey(event) {
+  if (replayView.replaying() && onReplayKey(event)) return;
   const action = keyCommand(event, app.run?.status);
   if (!action || !session.id) return;
   event.preventDefault();
   if (event.key === ' ') spaceTaken = true;
   runCommand(action);
+}
+
+function onReplayKey(event) {
+  const key = replayKey(event);
+  if (!key) return false;
+  event.preventDefault();
+  if (key === 'toggle') {
+    spaceTaken = true;
+    replayView.toggle();
+  } else {
+    replayView.stepBy(key === 'forward' ? 1 : -1);
+  }
+  return true;
 }
 
 function onKeyUp(event) {
@@ -192,12 +226,15 @@ async function main() {
     onVehicleDrawn: (time) => { app = withMetrics(app, { firstFrameMs: app.metrics.firstFrameMs ?? time }); },
   });
   plots.init(document);
+  replayView.init(document, {
+    liveLog: log, liveSpec: () => app.spec, refresh: refreshPlots, showLive, toast: status.toast,
+  });
   gui.init(document.querySelector('#controls'), {
     scenario: (name) => start(name, {}, app.speed),
     patch: (spec) => {
       session.patch({ spec });
       app = specEdited(app, spec);
-      scene.showReference(app.spec);
+      if (!replayView.showingFile()) scene.showReference(app.spec);
       refreshPlots();
     },
     speed: (speed) => session.patch({ speed }),
@@ -241,7 +278,8 @@ async function main() {
 window.__quadlab = {
   get app() { return app; },
   get sessionId() { return session.id; },
-  log, params: gui.params, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
+  log, params: gui.params, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats,
+  vehiclePose: scene.vehiclePose, replay: replayView.debug, chartCursors: plots.cursors, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
 };
 
 main();

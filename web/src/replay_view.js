@@ -1,0 +1,141 @@
+// Replay: the timeline (timeline.js) drives the scene and the charts' cursor from a recorded run
+// — the live log, which goes on recording while it is replayed, or a saved run opened from a
+// file (saved_run.js). The state is replay.js's; this module draws it and runs playback.
+import * as replay from './replay.js';
+import * as timeline from './timeline.js';
+import * as scene from './scene.js';
+import * as plots from './plots.js';
+import { parseSavedRun } from './saved_run.js';
+import { runBounds } from './bounds.js';
+
+let state = replay.following();
+let saved = null; // {log, spec, name}: the saved run opened last
+let deps = {};
+let loops = 0; // the newest playback loop's number: an older loop stops
+
+/**
+ * root: the document. d: {liveLog (RunLog), liveSpec() (the session's spec), refresh() (redraw
+ * the charts), showLive() (draw the live vehicle, trail and reference again), toast(kind, text)}.
+ */
+export function init(root, d) {
+  deps = d;
+  timeline.init(root, {
+    scrub: (index) => scrubTo(index),
+    toggle,
+    speed: (speed) => { state = { ...state, speed }; show(); },
+    live: backToLive,
+    open: openFile,
+  });
+  plots.onHover((t) => {
+    if (state.mode === 'replay') moveTo(replay.scrubbedToTime(state, state.source, shownLog(), t));
+  });
+  show();
+}
+
+export const replaying = () => state.mode === 'replay';
+export const showingFile = () => state.mode === 'replay' && state.source === 'file';
+
+/** The run the charts and the scene show while replaying ({log, spec}), or null when live. */
+export function shownRun() {
+  if (state.mode !== 'replay') return null;
+  return state.source === 'file' ? saved : { log: deps.liveLog, spec: deps.liveSpec() };
+}
+
+const shownLog = () => (state.source === 'file' ? saved.log : deps.liveLog);
+
+/** After each live frame: the scrubber follows the live run, or its range grows while replaying it. */
+export function liveFrame() {
+  if (state.mode === 'live' || state.source === 'live') show();
+}
+
+function moveTo(next) {
+  const entering = state.mode !== 'replay' || next.source !== state.source;
+  state = next;
+  if (entering) deps.refresh(); // whole-run charts of the replayed run
+  draw();
+  show();
+}
+
+function scrubTo(index) {
+  const source = state.mode === 'replay' ? state.source : 'live';
+  moveTo(replay.scrubbed({ ...state, playing: false }, source, source === 'file' ? saved.log : deps.liveLog, index));
+}
+
+function toggle() {
+  const source = state.mode === 'replay' ? state.source : 'live';
+  const log = source === 'file' ? saved.log : deps.liveLog;
+  if (!log.length) return;
+  // From live, playback starts at the run's first step.
+  const from = state.mode === 'replay' ? state : replay.scrubbed(state, 'live', log, 0);
+  moveTo(replay.toggled(from, log));
+  if (state.playing) play();
+}
+
+/** Steps the replay by `delta` steps (the keyboard's ← and →). */
+export function stepBy(delta) {
+  if (state.mode === 'replay') scrubTo(state.index + delta);
+}
+
+export { toggle };
+
+function play() {
+  const loop = ++loops;
+  let last = performance.now();
+  const tick = (now) => {
+    if (loop !== loops || !state.playing || state.mode !== 'replay') return;
+    state = replay.advanced(state, shownLog(), Math.max(0, now - last));
+    last = now;
+    draw();
+    show();
+    if (state.playing) requestAnimationFrame(tick);
+  };
+  requestAnimationFrame(tick);
+}
+
+function backToLive() {
+  if (state.mode !== 'replay') return;
+  const fromFile = state.source === 'file';
+  state = replay.following(state.speed);
+  plots.setCursorTime(null);
+  deps.showLive(fromFile);
+  deps.refresh();
+  show();
+}
+
+async function openFile(file) {
+  let run;
+  try {
+    run = parseSavedRun(await file.text(), file.name);
+  } catch (err) {
+    deps.toast('error', `Could not open the run: ${err.message}`);
+    return;
+  }
+  saved = run;
+  if (run.spec?.model?.arm) scene.setVehicleModel(run.spec.model.arm);
+  if (run.spec) scene.showReference(run.spec);
+  scene.frame(runBounds(run.log));
+  moveTo(replay.scrubbed({ ...state, playing: false }, 'file', run.log, 0));
+  deps.toast('info', `Replaying ${run.name}: ${run.log.length} steps. "Back to live" returns to the session.`);
+}
+
+// The recorded pose, trail and thrust at the shown step, and the charts' cursor at its t.
+function draw() {
+  const log = shownLog();
+  if (!log.length) return;
+  const i = Math.min(state.index, log.length - 1);
+  const column = (cols) => cols.map((c) => c[i]);
+  scene.showVehicle(column(log.z), column(log.u), column(log.zDes));
+  scene.showTrail(log, i + 1);
+  plots.setCursorTime(log.t[i]);
+}
+
+function show() {
+  const log = state.source === 'file' && saved ? saved.log : deps.liveLog;
+  const length = log.length;
+  const index = state.mode === 'live' ? Math.max(0, length - 1) : Math.min(state.index, Math.max(0, length - 1));
+  const at = length ? { t: log.t[index], n: log.n[index] } : {};
+  timeline.show({ ...state, ...at, index, length, name: saved?.name });
+}
+
+/** What the timeline shows, for tests: the state and the shown run's length. */
+export const debug = () => ({ ...state, length: (state.source === 'file' && saved ? saved.log : deps.liveLog).length, file: saved?.name ?? null });
