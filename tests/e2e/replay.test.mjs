@@ -135,7 +135,7 @@ describe('replay', { concurrency: false }, () => {
 
   test('playback advances the scrubber at the chosen speed; "Back to live" follows frames again', async () => {
     await withPage('#scenario=circle', async (page) => {
-      await waitForSteps(page, 200);
+      await waitForSteps(page, 400); // more than the 2 s played: playback must not reach the end
       await scrubber(page).fill('0');
       await page.getByLabel('replay speed').selectOption('2');
       const t0 = Date.now();
@@ -146,8 +146,8 @@ describe('replay', { concurrency: false }, () => {
       const paused = await replayState(page);
       assert.equal(paused.playing, false);
       const tShown = await debug(page, (i) => window.__quadlab.log.t[i], paused.index);
-      // 2× for about a second of wall time: about 2 s of the run (the clicks take some of it).
-      assert.ok(tShown > 1.0 && tShown <= 2 * wall + 0.05, `after ${wall.toFixed(2)} s at 2× the replay shows t = ${tShown}`);
+      // 2×: at least the 1 s between the clicks, at most the wall time between them, twice over.
+      assert.ok(tShown >= 1.8 && tShown <= 2 * wall + 0.05, `after ${wall.toFixed(2)} s at 2× the replay shows t = ${tShown}`);
       const pose = await debug(page, () => window.__quadlab.vehiclePose());
       const n = await debug(page, (i) => window.__quadlab.log.n[i], paused.index);
       const rec = await recording(page);
