@@ -41,7 +41,10 @@ export function shownRun() {
   return state.source === 'file' ? saved : { log: deps.liveLog, spec: deps.liveSpec() };
 }
 
-const shownLog = () => (state.source === 'file' ? saved.log : deps.liveLog);
+// The source a scrub or a play acts on: the one replayed, or from live the live log.
+const sourceNow = () => (state.mode === 'replay' ? state.source : 'live');
+const logOf = (source) => (source === 'file' && saved ? saved.log : deps.liveLog);
+const shownLog = () => logOf(state.source);
 
 /** After each live frame: the scrubber follows the live run, or its range grows while replaying it. */
 export function liveFrame() {
@@ -57,13 +60,13 @@ function moveTo(next) {
 }
 
 function scrubTo(index) {
-  const source = state.mode === 'replay' ? state.source : 'live';
-  moveTo(replay.scrubbed({ ...state, playing: false }, source, source === 'file' ? saved.log : deps.liveLog, index));
+  const source = sourceNow();
+  moveTo(replay.scrubbed({ ...state, playing: false }, source, logOf(source), index));
 }
 
-function toggle() {
-  const source = state.mode === 'replay' ? state.source : 'live';
-  const log = source === 'file' ? saved.log : deps.liveLog;
+/** Play or pause the replay (the ▶ button, space while replaying). */
+export function toggle() {
+  const log = logOf(sourceNow());
   if (!log.length) return;
   // From live, playback starts at the run's first step.
   const from = state.mode === 'replay' ? state : replay.scrubbed(state, 'live', log, 0);
@@ -75,8 +78,6 @@ function toggle() {
 export function stepBy(delta) {
   if (state.mode === 'replay') scrubTo(state.index + delta);
 }
-
-export { toggle };
 
 function play() {
   const loop = ++loops;
@@ -115,6 +116,7 @@ async function openFile(file) {
   if (run.spec) scene.showReference(run.spec);
   scene.frame(runBounds(run.log));
   moveTo(replay.scrubbed({ ...state, playing: false }, 'file', run.log, 0));
+  deps.refresh(); // a second file replaces the first in the charts too
   deps.toast('info', `Replaying ${run.name}: ${run.log.length} steps. "Back to live" returns to the session.`);
 }
 
@@ -130,7 +132,7 @@ function draw() {
 }
 
 function show() {
-  const log = state.source === 'file' && saved ? saved.log : deps.liveLog;
+  const log = shownLog();
   const length = log.length;
   const index = state.mode === 'live' ? Math.max(0, length - 1) : Math.min(state.index, Math.max(0, length - 1));
   const at = length ? { t: log.t[index], n: log.n[index] } : {};
@@ -138,4 +140,4 @@ function show() {
 }
 
 /** What the timeline shows, for tests: the state and the shown run's length. */
-export const debug = () => ({ ...state, length: (state.source === 'file' && saved ? saved.log : deps.liveLog).length, file: saved?.name ?? null });
+export const debug = () => ({ ...state, length: shownLog().length, file: saved?.name ?? null });
