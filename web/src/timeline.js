@@ -70,4 +70,5 @@ export function show(view) {
   const where = view.t === undefined ? '' : `t = ${view.t.toFixed(2)} s · step ${view.n}`;
   const what = !replaying ? 'live' : view.source === 'file' ? `replay of ${view.name}` : 'replay';
   el.time.textContent = where ? `${what} · ${where}` : what;
+  el.time.title = el.time.textContent; // a narrow scene cuts the text with an ellipsis
 }
