@@ -77,6 +77,7 @@ describe('replay', { concurrency: false }, () => {
       const rec = await recording(page);
       assertPose(pose, rec.z[n], rec.u[n], `step ${n}`);
       assert.equal(pose.trailPoints, 151, 'the trail ends at the shown step');
+      assert.equal((await debug(page, () => window.__quadlab.sceneStats())).planVisible, false, 'no live plan over a replay');
       // A real drag to the slider's left end: step 0, the initial state.
       const box = await slider.boundingBox();
       await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
@@ -164,6 +165,7 @@ describe('replay', { concurrency: false }, () => {
 
       await page.getByRole('button', { name: 'Back to live' }).click();
       assert.equal((await replayState(page)).mode, 'live');
+      assert.equal((await debug(page, () => window.__quadlab.sceneStats())).planVisible, true, 'the live plan is back');
       const steps = await debug(page, () => window.__quadlab.log.length);
       await page.waitForFunction((k) => window.__quadlab.log.length > k + 20, steps);
       const live = await debug(page, () => ({

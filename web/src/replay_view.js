@@ -54,7 +54,10 @@ export function liveFrame() {
 function moveTo(next) {
   const entering = state.mode !== 'replay' || next.source !== state.source;
   state = next;
-  if (entering) deps.refresh(); // whole-run charts of the replayed run
+  if (entering) {
+    deps.refresh(); // whole-run charts of the replayed run
+    scene.setPlanVisible(false);
+  }
   draw();
   show();
 }
@@ -98,6 +101,7 @@ function backToLive() {
   const fromFile = state.source === 'file';
   state = replay.following(state.speed);
   plots.setCursorTime(null);
+  scene.setPlanVisible(true);
   deps.showLive(fromFile);
   deps.refresh();
   show();

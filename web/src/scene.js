@@ -172,6 +172,12 @@ export function showPlan(plan) {
   dirty = true;
 }
 
+/** Shows or hides the plan's path: a replay hides it (plans are not recorded, the live one is not the replayed run's). */
+export function setPlanVisible(on) {
+  planPath.line.visible = on;
+  dirty = true;
+}
+
 function makeTrail() {
   const geometry = new THREE.BufferGeometry();
   geometry.setAttribute('position', new THREE.BufferAttribute(new Float32Array(TRAIL_POINTS * 3), 3));
@@ -299,7 +305,9 @@ export const vehiclePose = () => ({
   trailPoints: trail.geometry.drawRange.count,
 });
 
-export const stats = () => ({ ...counters, planPoints: planPath.length, planAllocations: planPath.allocations });
+export const stats = () => ({
+  ...counters, planPoints: planPath.length, planAllocations: planPath.allocations, planVisible: planPath.line.visible,
+});
 
 /** Calls onFps(renders in the last second) once a second. */
 export function sampleFps(onFps) {
