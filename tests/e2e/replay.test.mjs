@@ -196,6 +196,15 @@ describe('replay', { concurrency: false }, () => {
         return min <= a && max >= b;
       }, [run.t[0], run.t.at(-1)]);
       assert.equal((await debug(page, () => window.__quadlab.chartCursors())).position.t, run.t[middle]);
+      // Shift+click over the replayed vehicle pushes nothing (it is not the live one).
+      const pushes = [];
+      page.on('request', (req) => req.url().endsWith('/commands') && pushes.push(req.postDataJSON()));
+      const at = await debug(page, ([x, y]) => window.__quadlab.worldToClient(x + 1, y), [run.z[middle][0], run.z[middle][2]]);
+      await page.keyboard.down('Shift');
+      await page.mouse.click(at.x, at.y);
+      await page.keyboard.up('Shift');
+      await page.locator('#toasts .toast', { hasText: 'Pushes act on the live run' }).waitFor({ timeout: 5000 });
+      assert.deepEqual(pushes, [], 'no command sent');
       await page.locator('#timeline').getByText(/replay of flip-run\.json · t = /).waitFor();
       await sleep(200);
       await page.screenshot({ path: screenshotPath('replay') });

@@ -139,6 +139,12 @@ async function onFailure(err, what) {
   }
 }
 
+// A shift+click aims from the vehicle drawn; while replaying that is not the live one.
+function onPush(impulse) {
+  if (replayView.replaying()) status.toast('info', 'Pushes act on the live run: "Back to live" first.');
+  else session.command('push', impulse);
+}
+
 async function start(scenario, overrides, speed) {
   app = starting(app, { scenario, overrides, speed });
   status.showThrustWarning(null);
@@ -219,7 +225,7 @@ function initSweep() {
 async function main() {
   status.init(document);
   scene.init(document.querySelector('#scene'), {
-    onPush: (impulse) => session.command('push', impulse),
+    onPush,
     onTargetDrag: (handle, x, y) => gui.editFromScene(targetPatch(app.spec, handle, x, y)),
     onPlanDrawn: (revision, time) => { app = planRendered(app, revision, time); },
     // The first streamed frame is on screen once the render after its pose has run.

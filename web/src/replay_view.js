@@ -117,7 +117,7 @@ async function openFile(file) {
   }
   saved = run;
   if (run.spec?.model?.arm) scene.setVehicleModel(run.spec.model.arm);
-  if (run.spec) scene.showReference(run.spec);
+  if (run.spec) scene.showReference(run.spec, false);
   scene.frame(runBounds(run.log));
   moveTo(replay.scrubbed({ ...state, playing: false }, 'file', run.log, 0));
   deps.refresh(); // a second file replaces the first in the charts too

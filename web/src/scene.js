@@ -218,15 +218,18 @@ function poseMarker(x, y, theta, arm) {
   return marker;
 }
 
-/** The reference of a spec: the circle, the setpoint, or every schedule segment's target. */
-export function showReference(spec) {
+/**
+ * The reference of a spec: the circle, the setpoint, or every schedule segment's target. Its
+ * targets can be dragged unless `draggable` is false (a saved run's: the drag would edit the live session).
+ */
+export function showReference(spec, draggable = true) {
   for (const child of [...referenceGroup.children]) {
     child.geometry.dispose();
     referenceGroup.remove(child);
   }
   const ref = spec.reference ?? {};
   const arm = spec.model?.arm ?? 0.2;
-  handles = draggableTargets(spec);
+  handles = draggable ? draggableTargets(spec) : [];
   if (ref.type === 'circle') {
     const curve = new THREE.EllipseCurve(0, 0, ref.radius, ref.radius);
     const circle = new THREE.LineLoop(
