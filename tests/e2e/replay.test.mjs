@@ -196,6 +196,9 @@ describe('replay', { concurrency: false }, () => {
         return min <= a && max >= b;
       }, [run.t[0], run.t.at(-1)]);
       assert.equal((await debug(page, () => window.__quadlab.chartCursors())).position.t, run.t[middle]);
+      await page.locator('#timeline').getByText(/replay of flip-run\.json · t = /).waitFor();
+      await sleep(200);
+      await page.screenshot({ path: screenshotPath('replay') });
       // Shift+click over the replayed vehicle pushes nothing (it is not the live one).
       const pushes = [];
       page.on('request', (req) => req.url().endsWith('/commands') && pushes.push(req.postDataJSON()));
@@ -205,9 +208,6 @@ describe('replay', { concurrency: false }, () => {
       await page.keyboard.up('Shift');
       await page.locator('#toasts .toast', { hasText: 'Pushes act on the live run' }).waitFor({ timeout: 5000 });
       assert.deepEqual(pushes, [], 'no command sent');
-      await page.locator('#timeline').getByText(/replay of flip-run\.json · t = /).waitFor();
-      await sleep(200);
-      await page.screenshot({ path: screenshotPath('replay') });
       // The last step of a finite run has no control: the scrubber reaches it all the same.
       await scrubber(page).fill(String(run.t.length - 1));
       assertPose(await debug(page, () => window.__quadlab.vehiclePose()), run.z.at(-1), null, 'the last step');
