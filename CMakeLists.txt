@@ -29,7 +29,9 @@ set(QUADLAB_SANITIZE "" CACHE STRING "Sanitizers to build with (-fsanitize=...),
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(QUADLAB_SANITIZE)
-  add_compile_options(-fsanitize=${QUADLAB_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g)
+  # -g1: line tables, enough for the reports' file:line. (A plain -g here came after the build
+  # type's -gline-tables-only and won: full debug info made the ASan build ~1.5x slower.)
+  add_compile_options(-fsanitize=${QUADLAB_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g1)
   add_link_options(-fsanitize=${QUADLAB_SANITIZE})
 endif()
 if(QUADLAB_NATIVE)
