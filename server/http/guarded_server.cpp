@@ -24,9 +24,9 @@ thread_local ConnectionClock::time_point serving_since;
 thread_local bool trim_after_request = false;
 
 // A whole run's response is megabytes of JSON built from many small blocks. glibc keeps freed
-// blocks in the arena of the thread that freed them, and 64 workers touch up to 16 arenas: 24
-// runs of 7 MB left 551 MB resident (and growing each round) before the server trimmed after
-// such responses.
+// blocks in the arena of the thread that freed them, and 64 workers touch up to 16 arenas: four
+// rounds of eight 7.4 MB runs left 812 MB resident, more each round, before the server trimmed
+// after such responses (57 MB since; tests/load/response_memory.py).
 constexpr std::size_t kTrimAfterBytes = std::size_t{1} << 20;
 
 // httplib reads and writes a request through this: first what the waiting room read ahead, then
