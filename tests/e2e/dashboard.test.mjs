@@ -100,8 +100,8 @@ describe('quadlab dashboard', () => {
       const gainsDiffer = JSON.stringify(plan.gains?.K) !== JSON.stringify(old.gains?.K);
       const pathDiffers = JSON.stringify(plan.z) !== JSON.stringify(old.z);
       assert.ok(gainsDiffer || pathDiffers, 'the new plan differs from the old one');
-      const label = await controller(page, 'Q x').locator('.lil-name').textContent();
-      assert.match(label, /Q x = \d+/, 'the label shows the real weight');
+      const shown = Number(await page.locator('input[aria-label="Q x value"]').inputValue());
+      assert.equal(shown, view.spec.controller.Q[0], 'the entry box beside the slider shows the real weight');
     });
   });
 

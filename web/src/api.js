@@ -44,6 +44,8 @@ async function request(method, path, body, { keepalive = false } = {}) {
 const session = (id) => `/api/sessions/${encodeURIComponent(id)}`;
 
 export const health = () => request('GET', '/api/health');
+/** Infinite-horizon LQR about hover: {K, P, eigenvalues: [[re, im] x6], spectral_radius, status, ...}. */
+export const lqr = (body) => request('POST', '/api/lqr', body);
 export const scenarios = () => request('GET', '/api/scenarios');
 export const createSession = (spec, speed) => request('POST', '/api/sessions', { spec, speed });
 export const getSession = (id) => request('GET', session(id));

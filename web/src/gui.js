@@ -4,6 +4,8 @@ import GUI from 'lil-gui';
 import { mergeSpec } from './spec.js';
 import { firstValue } from './thrust.js';
 import { guardWheel } from './wheel_guard.js';
+import { attachEntry } from './weight_entry.js';
+import { addSettings, loadSettings } from './gui_settings.js';
 
 const Q_LABELS = ['x', 'vx', 'y', 'vy', 'θ', 'ω'];
 const LOG_Q = [-2, 3]; // sliders move over log10 of the weight: 0.01 … 1000
@@ -37,10 +39,13 @@ const params = {
 let spec = null; // the session's resolved spec, kept in step with every edit we send
 let handlers = {};
 let gui, controls;
+// The weights shown: exact (a typed weight keeps every digit; a slider move rounds to three).
+const weights = { Q: [1, 1, 1, 1, 1, 1], R: [1, 1] };
+let defaults = {}; // scenario name → its default spec, for the weights' reset buttons
+let entries = [];
 
 // Three significant digits: enough for a weight, and short in a shared URL.
 const real = (log10) => Number((10 ** log10).toPrecision(3));
-const fmt = (v) => (v >= 100 ? v.toFixed(0) : v >= 10 ? v.toFixed(1) : v >= 0.1 ? v.toFixed(2) : v.toPrecision(2));
 const clampLog = (v, [lo, hi]) => Math.min(hi, Math.max(lo, v > 0 ? Math.log10(v) : lo));
 
 // The push button: 1 m/s in a random direction, enough to see the controller recover.
@@ -52,17 +57,48 @@ function randomImpulse() {
 function logSlider(folder, key, range, label, onChange) {
   const c = folder.add(params, key, range[0], range[1], 0.01).onChange(onChange);
   c.domElement.classList.add('log-slider'); // its number box (log10) is hidden by CSS
-  c.label = label;
+  c.name(label);
   return c;
 }
 
+// Weight `i` of 'Q' or 'R': a log slider with a typed entry and a reset to the scenario's default.
+function weightControl(folder, matrix, i, label) {
+  const key = `${matrix.toLowerCase()}${i}`;
+  const range = matrix === 'Q' ? LOG_Q : LOG_R;
+  const c = logSlider(folder, key, range, label, () => {
+    weights[matrix][i] = real(params[key]);
+    onWeights();
+  });
+  const setWeight = (v) => {
+    weights[matrix][i] = v;
+    params[key] = clampLog(v, range);
+    c.updateDisplay();
+    onWeights();
+  };
+  entries.push(attachEntry(c, {
+    label, allowZero: matrix === 'Q', get: () => weights[matrix][i], set: setWeight,
+    defaultValue: () => defaultWeights()?.[matrix][i],
+    reset: () => defaultWeights() && setWeight(defaultWeights()[matrix][i]),
+    error: (message) => handlers.error(message),
+  }));
+  return c;
+}
+
+// The scenario's own weights for the segment shown (its default Q where it has no such segment).
+function defaultWeights() {
+  const ctl = defaults[params.scenario]?.controller;
+  if (!ctl) return null;
+  return { Q: ctl.schedule?.[params.segment]?.Q ?? ctl.Q, R: ctl.R };
+}
+
 /** handlers: scenario(name), patch(partialSpec), speed(v), command(action), push(impulse), follow(on),
- *  exportRun('json'|'csv'), copyLink(). */
+ *  exportRun('json'|'csv'), copyLink(), error(message). */
 export function init(container, guiHandlers) {
   handlers = guiHandlers;
   gui = new GUI({ container, title: 'quadlab' });
   guardWheel(gui.domElement);
   controls = {};
+  entries = [];
 
   const setup = gui.addFolder('Scenario');
   controls.scenario = setup.add(params, 'scenario', ['hover']).onChange((name) => handlers.scenario(name));
@@ -78,11 +114,11 @@ export function init(container, guiHandlers) {
       .onChange((value) => edit({ controller: { mpc: { [key]: value } } }));
   }
 
-  const weights = gui.addFolder('Weights');
-  controls.segment = weights.add(params, 'segment', { 'default Q': DEFAULT_SEGMENT }).name('segment')
+  const weightsFolder = gui.addFolder('Weights');
+  controls.segment = weightsFolder.add(params, 'segment', { 'default Q': DEFAULT_SEGMENT }).name('segment')
     .onChange(() => load(spec));
-  controls.q = Q_LABELS.map((label, i) => logSlider(weights, `q${i}`, LOG_Q, `Q ${label}`, onWeights));
-  controls.r = [0, 1].map((i) => logSlider(weights, `r${i}`, LOG_R, `R u${i + 1}`, onWeights));
+  controls.q = Q_LABELS.map((label, i) => weightControl(weightsFolder, 'Q', i, `Q ${label}`));
+  controls.r = [0, 1].map((i) => weightControl(weightsFolder, 'R', i, `R u${i + 1}`));
 
   // Number boxes show a few decimals (a spec's θ = π would not fit); the values keep full precision.
   controls.target = gui.addFolder('Target');
@@ -120,6 +156,8 @@ export function init(container, guiHandlers) {
   run.add(params, 'speed', SPEEDS).name('speed').onChange((v) => handlers.speed(v));
   run.add(params, 'follow').name('follow vehicle').onChange((on) => handlers.follow(on));
 
+  addSettings(gui, edit);
+
   const share = gui.addFolder('Export');
   share.add(actions, 'exportJson').name('download JSON');
   share.add(actions, 'exportCsv').name('download CSV');
@@ -127,8 +165,13 @@ export function init(container, guiHandlers) {
   return gui;
 }
 
-export function setScenarios(names) {
-  controls.scenario.options(names);
+/** The lil-gui root, for folders other modules own (lqr_info.js). */
+export const panel = () => gui;
+
+/** scenarios: GET /api/scenarios's list ({name, spec}); the specs are the weights' defaults. */
+export function setScenarios(scenarios) {
+  defaults = Object.fromEntries(scenarios.map((s) => [s.name, s.spec]));
+  controls.scenario.options(scenarios.map((s) => s.name));
 }
 
 function segments() {
@@ -151,9 +194,10 @@ export function load(nextSpec, { scenario, speed, fresh = false } = {}) {
   controls.segment.show(segments().length > 0);
 
   const segment = segments()[params.segment];
-  const Q = segment?.Q ?? ctl.Q;
-  Q.forEach((v, i) => (params[`q${i}`] = clampLog(v, LOG_Q)));
-  ctl.R.forEach((v, i) => (params[`r${i}`] = clampLog(v, LOG_R)));
+  weights.Q = [...(segment?.Q ?? ctl.Q)];
+  weights.R = [...ctl.R];
+  weights.Q.forEach((v, i) => (params[`q${i}`] = clampLog(v, LOG_Q)));
+  weights.R.forEach((v, i) => (params[`r${i}`] = clampLog(v, LOG_R)));
   showTarget();
   controls.mpc.show(ctl.type === 'mpc');
   for (const key of Object.keys(MPC)) {
@@ -167,8 +211,9 @@ export function load(nextSpec, { scenario, speed, fresh = false } = {}) {
   const d = spec.disturbance;
   Object.assign(params, { disturbance: d.enabled, magnitude: d.magnitude, period: d.period_steps, seed: d.seed });
 
+  loadSettings(spec);
   gui.controllersRecursive().forEach((c) => c.updateDisplay());
-  labelWeights(Q, ctl.R);
+  entries.forEach((e) => e.update());
 }
 
 // The Target folder shows the picked segment's target (or the setpoint), when there is one.
@@ -187,16 +232,11 @@ export function editFromScene(patch) {
   controls.target.controllers.forEach((c) => c.updateDisplay());
 }
 
-// The slider runs over log10; its label shows the real weight.
-function labelWeights(Q, R) {
-  controls.q.forEach((c, i) => c.name(`${c.label} = ${fmt(Q[i])}`));
-  controls.r.forEach((c, i) => c.name(`${c.label} = ${fmt(R[i])}`));
-}
-
+// The slider runs over log10; the entry box beside it shows the real weight.
 function onWeights() {
-  const Q = Q_LABELS.map((_, i) => real(params[`q${i}`]));
-  const R = [real(params.r0), real(params.r1)];
-  labelWeights(Q, R);
+  const Q = [...weights.Q];
+  const R = [...weights.R];
+  entries.forEach((e) => e.update());
   const i = params.segment;
   if (segments()[i]) {
     edit({ controller: { R, schedule: segments().map((s, k) => (k === i ? { ...s, Q } : s)) } });

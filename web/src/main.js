@@ -22,6 +22,7 @@ import { exportRun } from './export.js';
 import * as sweepPanel from './sweep_panel.js';
 import { keyCommand, replayKey } from './keys.js';
 import * as replayView from './replay_view.js';
+import * as lqrInfo from './lqr_info.js';
 
 const log = new RunLog();
 let app = createApp();
@@ -117,6 +118,7 @@ function onPlan(plan) {
   if (warning) status.toast('warn', warning);
   const negative = negativeThrust(plan);
   status.showThrustWarning(negative && negativeThrustText(negative), () => gui.limitThrust(0));
+  lqrInfo.show(app.spec, plan);
   refreshPlots();
 }
 
@@ -252,7 +254,9 @@ async function main() {
       if (warning) status.toast('warn', warning);
     },
     copyLink: async () => status.toast('info', await copyLink()),
+    error: (message) => status.toast('error', message),
   });
+  lqrInfo.init(gui.panel());
   initSweep();
   // Capture: lil-gui's buttons keep their keys from bubbling.
   window.addEventListener('keydown', onKey, true);
@@ -270,8 +274,9 @@ async function main() {
     status.toast('error', err.message);
   }
   try {
-    const names = (await api.scenarios()).scenarios.map((s) => s.name);
-    gui.setScenarios(names);
+    const { scenarios } = await api.scenarios();
+    const names = scenarios.map((s) => s.name);
+    gui.setScenarios(scenarios);
     const first = linkedStart(wanted, names);
     if (first.warning) status.toast('error', first.warning);
     await start(first.scenario, first.overrides, first.speed);
@@ -285,7 +290,7 @@ window.__quadlab = {
   get app() { return app; },
   get sessionId() { return session.id; },
   log, params: gui.params, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats,
-  vehiclePose: scene.vehiclePose, replay: replayView.debug, chartCursors: plots.cursors, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
+  vehiclePose: scene.vehiclePose, replay: replayView.debug, lqrInfo: lqrInfo.debug, chartCursors: plots.cursors, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
 };
 
 main();
