@@ -51,3 +51,16 @@ test('a recording exports the same CSV as the log holding the same steps', () =>
   assert.equal(toCsv(fromServer), toCsv(log));
   assert.equal(toCsv(fromServer).trim().split('\n').length, 5);
 });
+
+test('a run that starts over by itself (on_end: loop) counts as an unasked restart; our reset does not', () => {
+  const log = new RunLog();
+  log.add(frame(range(0, 50)));
+  log.add(frame(range(0, 5))); // the horizon ended and the session looped
+  assert.deepEqual(log.n, range(0, 5));
+  assert.equal(log.unaskedRestarts, 1);
+  log.add(frame(range(5, 40)));
+  log.markRestart(); // our reset; its new run's steps come before the command's answer
+  log.add(frame(range(0, 3)));
+  assert.deepEqual(log.n, range(0, 3));
+  assert.equal(log.unaskedRestarts, 1, 'the reset we asked for is no loop');
+});

@@ -12,6 +12,7 @@ import { RunLog } from './state.js';
 import { mergeSpec } from './spec.js';
 import { negativeThrust, negativeThrustText, thrustLines } from './thrust.js';
 import { specBounds } from './bounds.js';
+import { inside, planBounds, union } from './view_fit.js';
 import { afterStartFailure } from './retry.js';
 import * as scene from './scene.js';
 import * as plots from './plots.js';
@@ -94,9 +95,13 @@ function showLive(afterFile) {
   scene.showTrail(log);
 }
 
+// The circle loops (on_end: loop): t starts again at 0 and the trail and charts restart, so say so.
+let lap = 1;
 function onFrame(frame) {
   app = withMetrics(app, { frameEvents: app.metrics.frameEvents + 1 });
+  const restarts = log.unaskedRestarts;
   log.add(frame);
+  if (log.unaskedRestarts > restarts) announceRestart();
   const last = log.last;
   if (!last) return;
   // Recording goes on while replaying; only the scene keeps the replayed pose.
@@ -110,10 +115,37 @@ function onFrame(frame) {
   if (app.run) status.showRun({ ...app.run, t: last.t, step: last.n }, log.dropped);
 }
 
+// "fit view": the reference, the plan and the vehicle, whatever the user panned to.
+function fitView() {
+  const last = log.last;
+  const vehicle = last && [last.z[0], last.z[2], last.z[0], last.z[2]];
+  scene.frame(union(app.spec && specBounds(app.spec), planBounds(app.plan), vehicle) ?? [-1, -1, 1, 1]);
+}
+
+// An edit's new plan (or a moved target) that leaves the view is framed again; not while the user
+// holds a button on the scene (a target drag would slide under the pointer), follows the
+// vehicle, or replays; an MPC window of the same revision moves nothing.
+let pointerHeld = false;
+function fitIfOutside(plan, previous) {
+  if (pointerHeld || scene.following() || replayView.replaying() || plan.revision === previous?.revision) return;
+  const wanted = union(app.spec && specBounds(app.spec), planBounds(plan));
+  if (wanted && !inside(wanted, scene.viewBox(), 0.2)) fitView();
+}
+
+function announceRestart() {
+  const loops = app.spec?.on_end === 'loop';
+  lap = loops ? lap + 1 : 1;
+  status.toast('info', loops
+    ? `Lap ${lap}: the run reached its horizon and loops (on_end: loop), so t starts again at 0 and the trail and charts restart.`
+    : 'The run started over (reset from elsewhere): t is back at 0.');
+}
+
 function onPlan(plan) {
+  const previous = app.plan;
   const { app: next, warning } = planArrived(app, plan);
   app = next;
   if (plan.z?.length) scene.showPlan(plan);
+  fitIfOutside(plan, previous);
   status.showSolver(plan);
   if (warning) status.toast('warn', warning);
   const negative = negativeThrust(plan);
@@ -149,6 +181,7 @@ function onPush(impulse) {
 
 async function start(scenario, overrides, speed) {
   app = starting(app, { scenario, overrides, speed });
+  lap = 1;
   status.showThrustWarning(null);
   log.clear();
   redrawRun();
@@ -164,13 +197,17 @@ async function start(scenario, overrides, speed) {
   }
   if (!view) return; // overtaken by a newer start
   if (!replayView.showingFile()) scene.setVehicleModel(view.spec.model.arm);
-  scene.frame(specBounds(view.spec));
+  // The first plan may have come (and been framed) while the session started: keep it in view.
+  scene.frame(union(specBounds(view.spec), planBounds(app.plan)));
   showSpec(view.spec, { scenario, speed, fresh: true });
   writeUrlState(app);
 }
 
 async function runCommand(action) {
-  if (action === 'reset') log.markRestart();
+  if (action === 'reset') {
+    log.markRestart();
+    lap = 1;
+  }
   const view = await session.command(action);
   // Paused, the new run may send no step yet: drop the old one now.
   if (view && action === 'reset' && log.afterResetAnswered(view.step)) redrawRun();
@@ -234,6 +271,10 @@ async function main() {
     onVehicleDrawn: (time) => { app = withMetrics(app, { firstFrameMs: app.metrics.firstFrameMs ?? time }); },
   });
   plots.init(document);
+  document.querySelector('#fit-view').addEventListener('click', fitView);
+  const sceneBox = document.querySelector('#scene');
+  sceneBox.addEventListener('pointerdown', () => (pointerHeld = true));
+  window.addEventListener('pointerup', () => (pointerHeld = false));
   replayView.init(document, {
     liveLog: log, liveSpec: () => app.spec, refresh: refreshPlots, showLive, toast: status.toast,
   });
@@ -290,7 +331,7 @@ window.__quadlab = {
   get app() { return app; },
   get sessionId() { return session.id; },
   log, params: gui.params, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats,
-  vehiclePose: scene.vehiclePose, replay: replayView.debug, lqrInfo: lqrInfo.debug, chartCursors: plots.cursors, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
+  vehiclePose: scene.vehiclePose, viewBox: scene.viewBox, chartZoom: plots.zoomed, replay: replayView.debug, lqrInfo: lqrInfo.debug, chartCursors: plots.cursors, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
 };
 
 main();

@@ -66,6 +66,10 @@ let cursorMoved = false;
 const cursorsDrawn = {}; // id → {t, x (CSS px from the canvas's left)} as last drawn, for tests
 let hover = () => {};
 const CURSOR = '#ffffff'; // no series is white
+// A drag over a time chart zooms every time chart to its t range, and the zoom holds while live
+// (the rolling window stops) until a double-click or the "follow" button.
+let zoom = null; // {min, max} (s) or null
+let zoomButton = null;
 
 // The replay cursor: a vertical line at cursorT across the plotting area, after uPlot drew.
 function drawCursor(id, u) {
@@ -107,8 +111,8 @@ export function init(root) {
     const box = root.querySelector(`#chart-${chart.id}`);
     const options = {
       scales: { x: { time: false }, y: { range: yRange } },
-      cursor: { sync: { key: SYNC_KEY } },
-      hooks: { draw: [(u) => drawCursor(chart.id, u)] },
+      cursor: { sync: { key: SYNC_KEY }, drag: { x: true, y: false, setScale: false } },
+      hooks: { draw: [(u) => drawCursor(chart.id, u)], setSelect: [zoomToSelection] },
       axes: [AXIS, { ...AXIS, ...TITLE, label: chart.unit, size: 44, values: ticks }],
       series: [{ label: 't (s)', value: (u, v) => (v == null ? '–' : v.toFixed(2)) }, ...chart.series],
     };
@@ -116,8 +120,17 @@ export function init(root) {
     const plot = makeChart(box, options, empty);
     // Hovering a chart reports its t (the replay moves there); offsetX is within the plotting area.
     plot.over.addEventListener('mousemove', (e) => hover(plot.posToVal(e.offsetX, 'x')));
+    plot.over.addEventListener('dblclick', () => setZoom(null));
     charts.set(chart.id, { plot, chart });
   }
+  zoomButton = document.createElement('button');
+  zoomButton.type = 'button';
+  zoomButton.id = 'charts-follow';
+  zoomButton.textContent = 'zoomed · follow the run';
+  zoomButton.title = 'drag over a chart to zoom in time; this (or a double-click on a chart) undoes it';
+  zoomButton.hidden = true;
+  zoomButton.addEventListener('click', () => setZoom(null));
+  root.querySelector('#charts').append(zoomButton);
   charts.set('cost', {
     plot: makeChart(root.querySelector('#chart-cost'), {
       scales: { x: { time: false }, y: { distr: 3 } }, // log scale: cost falls over decades
@@ -172,6 +185,25 @@ export function setCursorTime(t) {
   requestDraw();
 }
 
+// The selection a drag left on a chart becomes the zoom of every time chart.
+function zoomToSelection(u) {
+  const { left, width } = u.select;
+  if (width < 3) return; // a click, not a drag
+  u.setSelect({ left: 0, top: 0, width: 0, height: 0 }, false);
+  setZoom({ min: u.posToVal(left, 'x'), max: u.posToVal(left + width, 'x') });
+}
+
+function setZoom(next) {
+  if (next === null && zoom === null) return;
+  zoom = next;
+  zoomButton.hidden = zoom === null;
+  drawn.version = -1; // re-cut the data: the whole run while zoomed, the rolling window after
+  requestDraw();
+}
+
+/** The time charts' zoom {min, max} (s), or null while they follow the run. */
+export const zoomed = () => zoom && { ...zoom };
+
 /** onT(t) is called with the t under the mouse while it moves over a time chart. */
 export function onHover(onT) {
   hover = onT;
@@ -190,9 +222,13 @@ function draw() {
   // A saved run's log has its own version count: a change of log redraws too.
   if (log !== drawn.log || log.version !== drawn.version || live !== drawn.live) {
     const tLast = log.length ? log.t[log.length - 1] : 0;
-    const i0 = live ? log.indexAtTime(tLast - WINDOW_S) : 0;
+    const i0 = live && !zoom ? log.indexAtTime(tLast - WINDOW_S) : 0;
     const t = log.t.slice(i0);
-    for (const chart of TIME_CHARTS) charts.get(chart.id).plot.setData([t, ...chart.columns(log, i0, limits)]);
+    for (const chart of TIME_CHARTS) {
+      const { plot } = charts.get(chart.id);
+      plot.setData([t, ...chart.columns(log, i0, limits)]);
+      if (zoom) plot.setScale('x', zoom); // setData re-fitted x to the data
+    }
     drawn = { ...drawn, version: log.version, live, log };
     cursorMoved = false; // setData redrew the cursor too
   }

@@ -266,6 +266,16 @@ export function frame([xMin, yMin, xMax, yMax]) {
   dirty = true;
 }
 
+/** The world box [xMin, yMin, xMax, yMax] (m) the view shows now. */
+export function viewBox() {
+  const rect = renderer.domElement.getBoundingClientRect();
+  const a = clientToWorld(rect.left, rect.bottom);
+  const b = clientToWorld(rect.right, rect.top);
+  return [a.x, a.y, b.x, b.y];
+}
+
+export const following = () => follow;
+
 /** Pans the view (same zoom) to put (x, y) m at its centre. */
 export function centreOn(x, y) {
   camera.position.set(x, y, camera.position.z);

@@ -33,6 +33,7 @@ export class RunLog {
     this.zDes = STATE_NAMES.map(() => []);
     this.dropped = 0; // steps the server skipped for us (slow client)
     this.duplicates = 0; // steps received twice (reconnects) and ignored
+    this.unaskedRestarts = 0; // the run started over without our reset (a loop)
     this.version = (this.version ?? 0) + 1; // bumps on every change, so views redraw lazily
   }
 
@@ -76,6 +77,7 @@ export class RunLog {
           continue;
         }
         this.truncate(i);
+        if (!this.restartPending) this.unaskedRestarts++; // on_end: loop, or a reset from elsewhere
         this.restartPending = false;
       }
       this.replaying = false;
