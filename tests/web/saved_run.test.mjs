@@ -29,11 +29,14 @@ test('a bad file: an error naming the file and what is wrong', () => {
   bad([1, 2], /f\.json: it is not a quadlab run/);
   bad({ hello: 1 }, /f\.json: it has no t and z/);
   bad({ ...result, t: [] }, /holds no steps/);
-  bad({ ...result, t: [0, 0.02, 0.01] }, /t\[2\] is not a number after t\[1\]/);
+  bad({ ...result, t: [0, 0.02, 0.01] }, /t\[2\] \(0\.01\) does not rise after t\[1\] \(0\.02\)/);
+  // The first entry has nothing before it: it is named alone, not "after t[-1]".
+  bad({ ...result, t: ['0', 0.01, 0.02] }, /t\[0\] is not a number$/);
+  bad({ ...result, t: [0, null, 0.02] }, /t\[1\] is not a number$/);
   bad({ ...result, z: [row6(0), row6(1)] }, /z should be 3 rows/);
   bad({ ...result, z: [row6(0), [1, 2], row6(2)] }, /z\[1\] is not a row of 6 numbers/);
   bad({ ...result, u: [[1, 2]] }, /u should be 3 or 2 rows/);
   bad({ ...result, u: [[1, 'x'], [1, 2]] }, /u\[0\] is not a row of 2 numbers/);
-  bad({ ...result, n: [0, 0, 1] }, /n\[1\] is not a number after n\[0\]/);
+  bad({ ...result, n: [0, 0, 1] }, /n\[1\] \(0\) does not rise after n\[0\] \(0\)/);
   bad({ ...result, spec: 3 }, /spec is not an object/);
 });

@@ -24,8 +24,11 @@ function checkRows(rows, field, k, counts) {
 // t (and n when given) rise strictly from step to step.
 function checkRising(values, field) {
   if (!Array.isArray(values)) fail(`${field} is not an array`);
-  const bad = values.findIndex((v, i) => typeof v !== 'number' || !Number.isFinite(v) || (i > 0 && v <= values[i - 1]));
-  if (bad >= 0) fail(`${field}[${bad}] is not a number after ${field}[${bad - 1}]`);
+  const number = (v) => typeof v === 'number' && Number.isFinite(v);
+  const bad = values.findIndex((v, i) => !number(v) || (i > 0 && v <= values[i - 1]));
+  if (bad < 0) return;
+  if (!number(values[bad])) fail(`${field}[${bad}] is not a number`);
+  fail(`${field}[${bad}] (${values[bad]}) does not rise after ${field}[${bad - 1}] (${values[bad - 1]})`);
 }
 
 /** The parsed body `run` checked; throws an Error naming the first field that is wrong. */
