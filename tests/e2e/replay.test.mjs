@@ -8,7 +8,7 @@ import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { OUTPUT, PNG, clickButton, debug, inTab, screenshotPath, sleep, useServerAndBrowser } from './harness.mjs';
+import { OUTPUT, PNG, REPO, clickButton, debug, inTab, screenshotPath, sleep, useServerAndBrowser } from './harness.mjs';
 import { matches } from './pixels.mjs';
 
 const env = useServerAndBrowser();
@@ -199,6 +199,8 @@ describe('replay', { concurrency: false }, () => {
       await page.locator('#timeline').getByText(/replay of flip-run\.json · t = /).waitFor();
       await sleep(200);
       await page.screenshot({ path: screenshotPath('replay') });
+      // The README's picture of replay: only when asked, so a test run leaves the tree clean.
+      if (process.env.QUADLAB_UPDATE_DOCS === '1') fs.copyFileSync(screenshotPath('replay'), path.join(REPO, 'docs/replay.png'));
       // Shift+click over the replayed vehicle pushes nothing (it is not the live one).
       const pushes = [];
       page.on('request', (req) => req.url().endsWith('/commands') && pushes.push(req.postDataJSON()));
