@@ -55,6 +55,11 @@ export const recording = (id) => request('GET', `${session(id)}/recording?format
 // keepalive lets the DELETE outlive the page when it is sent from `pagehide`.
 export const deleteSession = (id) => request('DELETE', session(id), undefined, { keepalive: true });
 
+/** One whole run of a spec (docs/API.md, "The result"). */
+export const run = (spec) => request('POST', '/api/runs', spec);
+/** Variants of a base spec flown on the same pushes (docs/API.md, "Comparisons"). */
+export const compare = (doc) => request('POST', '/api/compare', doc);
+
 // Sweeps (docs/API.md "Sweeps"): created, polled for progress, their rows fetched, cancelled.
 const sweep = (id) => `/api/sweeps/${encodeURIComponent(id)}`;
 export const createSweep = (doc) => request('POST', '/api/sweeps', doc);

@@ -22,6 +22,7 @@ import { exportRun } from './export.js';
 import * as sweepPanel from './sweep_panel.js';
 import { keyCommand, replayKey } from './keys.js';
 import * as replayView from './replay_view.js';
+import * as pinView from './pin_view.js';
 
 const log = new RunLog();
 let app = createApp();
@@ -59,7 +60,7 @@ const session = new Session({
   patched: (patch, revision, editTime, view) => {
     const accepted = patchAccepted(app, patch, revision, editTime);
     app = accepted.app;
-    writeUrlState(app);
+    saveUrl();
     if (accepted.pending) status.showPending(revision); // the plan may be on screen already
     // A new controller type brings settings the panel has not seen (controller.mpc's defaults).
     if (patch.spec?.controller?.type && !session.pending) showSpec(view.spec);
@@ -72,7 +73,12 @@ function refreshPlots() {
   const live = !shown && (app.run?.status === 'running' || app.run?.status === 'holding'); // the hold law flies too
   const controller = app.spec?.controller?.type ?? app.plan?.controller;
   const limits = thrustLines(shown ? shown.spec : app.spec);
-  plots.update({ log: shown?.log ?? log, live, limits, cost: app.cost, solves: app.solves, controller });
+  plots.update({ log: shown?.log ?? log, live, limits, cost: app.cost, solves: app.solves, controller, pins: pinView.shown() });
+}
+
+// The link: the settings and the pins (once a session runs, so it names the scenario shown).
+function saveUrl() {
+  if (app.spec) writeUrlState({ ...app, pins: pinView.links() });
 }
 
 // After the log was cleared: an empty trail and charts.
@@ -164,7 +170,7 @@ async function start(scenario, overrides, speed) {
   if (!replayView.showingFile()) scene.setVehicleModel(view.spec.model.arm);
   scene.frame(specBounds(view.spec));
   showSpec(view.spec, { scenario, speed, fresh: true });
-  writeUrlState(app);
+  saveUrl();
 }
 
 async function runCommand(action) {
@@ -253,6 +259,9 @@ async function main() {
     },
     copyLink: async () => status.toast('info', await copyLink()),
   });
+  pinView.init(document.querySelector('#pins'), {
+    liveLog: log, app: () => app, refresh: refreshPlots, saveUrl, toast: status.toast,
+  });
   initSweep();
   // Capture: lil-gui's buttons keep their keys from bubbling.
   window.addEventListener('keydown', onKey, true);
@@ -269,6 +278,7 @@ async function main() {
   } catch (err) {
     status.toast('error', err.message);
   }
+  pinView.restore(wanted.pins ?? null);
   try {
     const names = (await api.scenarios()).scenarios.map((s) => s.name);
     gui.setScenarios(names);
@@ -284,7 +294,7 @@ async function main() {
 window.__quadlab = {
   get app() { return app; },
   get sessionId() { return session.id; },
-  log, params: gui.params, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats,
+  log, params: gui.params, pins: pinView.debug, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats,
   vehiclePose: scene.vehiclePose, replay: replayView.debug, chartCursors: plots.cursors, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
 };
 

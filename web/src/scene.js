@@ -24,7 +24,7 @@ const TRAIL_POINTS = 600; // 6 s at dt = 0.01
 const ARROW_M_PER_N = 0.1; // thrust arrow length per newton (hover ≈ 0.29 m)
 
 let container, renderer, scene, camera, controls;
-let vehicle, arrows, planPath, trail, referenceGroup, desMarker, offscreen;
+let vehicle, arrows, planPath, trail, referenceGroup, desMarker, offscreen, pinGroup;
 let handles = []; // the reference's draggable targets (target_drag.js)
 let hooks = {};
 let vehicleMoved = false; // a new pose waits for the next render (onVehicleDrawn)
@@ -70,6 +70,8 @@ export function init(element, sceneHooks) {
 
   trail = makeTrail();
   scene.add(trail);
+  pinGroup = new THREE.Group(); // pinned runs' paths, under the live trail
+  scene.add(pinGroup);
 
   // The left button pushes or drags a target (scene_pointer.js); right or middle drag pans, the wheel zooms.
   controls = new OrbitControls(camera, renderer.domElement);
@@ -208,6 +210,23 @@ export function showTrail(log, end = log.length) {
   dirty = true;
 }
 
+/** The pinned runs' whole flown paths ([{colour, log}]), faded, each in its colour. */
+export function showPins(pins) {
+  for (const child of [...pinGroup.children]) {
+    child.geometry.dispose();
+    child.material.dispose();
+    pinGroup.remove(child);
+  }
+  for (const { colour, log } of pins) {
+    const points = log.t.map((_, i) => [log.z[0][i], log.z[2][i]])
+      .filter(([x, y]) => Number.isFinite(x) && Number.isFinite(y)) // a diverged run's nulls
+      .map(([x, y]) => new THREE.Vector3(x, y, 0.15));
+    const material = new THREE.LineBasicMaterial({ color: colour, transparent: true, opacity: 0.6 });
+    pinGroup.add(new THREE.Line(new THREE.BufferGeometry().setFromPoints(points), material));
+  }
+  dirty = true;
+}
+
 /** A pose marker: a bar across the body at angle θ with a tick along body +y (thrust up). */
 function poseMarker(x, y, theta, arm) {
   const points = [[-arm, 0], [arm, 0], [0, 0], [0, 0.15], [arm, 0], [arm - 0.06, 0.05]];
@@ -309,7 +328,7 @@ export const vehiclePose = () => ({
 });
 
 export const stats = () => ({
-  ...counters, planPoints: planPath.length, planAllocations: planPath.allocations, planVisible: planPath.line.visible,
+  ...counters, pinPaths: pinGroup.children.length, planPoints: planPath.length, planAllocations: planPath.allocations, planVisible: planPath.line.visible,
 });
 
 /** Calls onFps(renders in the last second) once a second. */

@@ -1,0 +1,77 @@
+// The bar and table under the charts: "pin run", "compare controllers", "clear pins", and one
+// row of figures (run_metrics.js) for the live run and for each pinned one, with its colour and
+// an unpin button. It shows what it is given and reports what the user did.
+
+const COLUMNS = [
+  ['cost', 'cost', (v) => (Math.abs(v) >= 1e5 ? v.toExponential(2) : v.toPrecision(4))],
+  ['maxPositionError', 'max err (m)', (v) => v.toFixed(3)],
+  ['rmsPositionError', 'RMS err (m)', (v) => v.toFixed(3)],
+  ['maxAbsU', 'max |u| (N)', (v) => v.toFixed(2)],
+  ['saturatedSteps', 'sat. steps', (v) => String(v)],
+  ['settleTime', 'settle (s)', (v) => (v === null ? '–' : v.toFixed(2))],
+];
+
+let el = {};
+
+function button(text, title, onClick) {
+  const b = document.createElement('button');
+  b.type = 'button';
+  b.textContent = text;
+  b.title = title;
+  b.addEventListener('click', onClick);
+  return b;
+}
+
+/** root: the #pins section. on: pin(), compare(), clear(), unpin(name). */
+export function init(root, on) {
+  const bar = document.createElement('div');
+  bar.className = 'pins-bar';
+  el.pin = button('pin run', 'keep the live run as a faded overlay (at most 4)', () => on.pin());
+  el.compare = button('compare controllers', 'fly LQR, TV-LQR, iLQR and MPC on this scenario and its pushes, as pins', () => on.compare());
+  el.clear = button('clear pins', 'remove every pinned run', () => on.clear());
+  bar.append(el.pin, el.compare, el.clear);
+  const table = document.createElement('table');
+  table.id = 'pin-table';
+  const head = table.createTHead().insertRow();
+  for (const text of ['run', ...COLUMNS.map((c) => c[1]), '']) head.append(Object.assign(document.createElement('th'), { textContent: text }));
+  el.body = table.createTBody();
+  el.unpin = on.unpin;
+  root.replaceChildren(bar, table);
+}
+
+function nameCell(row, name, colour) {
+  const cell = row.insertCell();
+  cell.className = 'pin-name';
+  cell.title = name;
+  const swatch = document.createElement('i');
+  swatch.style.background = colour ?? 'transparent';
+  cell.append(swatch, name);
+}
+
+/**
+ * rows: [{name, colour (null: the live run), metrics (run_metrics.js, null: no steps yet)}].
+ * state: {full (4 pins), comparing}.
+ */
+export function show(rows, { full, comparing }) {
+  el.pin.disabled = full;
+  el.pin.title = full ? 'at most 4 pins: unpin one first' : 'keep the live run as a faded overlay (at most 4)';
+  el.compare.disabled = comparing;
+  el.compare.textContent = comparing ? 'comparing…' : 'compare controllers';
+  el.clear.disabled = rows.length <= 1;
+  el.body.replaceChildren();
+  for (const { name, colour, metrics } of rows) {
+    const row = el.body.insertRow();
+    row.dataset.run = colour ? 'pin' : 'live';
+    row.dataset.name = name;
+    nameCell(row, name, colour);
+    for (const [key, , format] of COLUMNS) {
+      const cell = row.insertCell();
+      cell.dataset.key = key;
+      const v = metrics?.[key];
+      cell.dataset.value = v === undefined ? '' : JSON.stringify(v);
+      cell.textContent = metrics ? format(v) : '';
+    }
+    const action = row.insertCell();
+    if (colour) action.append(button('×', `unpin ${name}`, () => el.unpin(name)));
+  }
+}

@@ -1,0 +1,148 @@
+// Pin and compare (issue 10): the pinned runs (pins.js) kept in local storage and the link,
+// drawn in the scene and the charts, and their table (pin_table.js) against the live run.
+// "compare controllers" flies the live scenario with each controller (POST /api/compare) as pins.
+import * as api from './api.js';
+import * as scene from './scene.js';
+import * as table from './pin_table.js';
+import { mergeSpec } from './spec.js';
+import { logOfRun } from './saved_run.js';
+import { runMetrics } from './run_metrics.js';
+import {
+  MAX_PINS, STORAGE_KEY, addPin, fromStorage, matchLink, pinName, removePin, stepsOfRun, toLink, toStorage,
+} from './pins.js';
+
+export const CONTROLLERS = [['LQR', 'lqr'], ['TV-LQR', 'tvlqr'], ['iLQR', 'ilqr'], ['MPC', 'mpc']];
+const TABLE_MS = 500; // the live row follows the run twice a second
+
+let pins = [];
+let comparing = false;
+let deps = {};
+let shownVersion = -1;
+
+/**
+ * root: the #pins section. d: {liveLog (RunLog), app() (the page state: scenario, overrides,
+ * spec), refresh() (redraw the charts), saveUrl() (the link changed), toast(kind, text)}.
+ */
+export function init(root, d) {
+  deps = d;
+  table.init(root, { pin, compare, clear: () => setPins([]), unpin: (name) => setPins(removePin(pins, name)) });
+  setInterval(() => {
+    if (deps.liveLog.version !== shownVersion) showTable();
+  }, TABLE_MS);
+  showTable();
+}
+
+/** The pins the charts overlay: a new array after every change. */
+export const shown = () => pins;
+/** The pins as the link keeps them. */
+export const links = () => toLink(pins);
+
+function setPins(next) {
+  pins = next;
+  try {
+    localStorage.setItem(STORAGE_KEY, toStorage(pins));
+  } catch (err) {
+    deps.toast('warn', `The pins could not be kept for a reload (${err.message}).`);
+  }
+  scene.showPins(pins);
+  deps.refresh();
+  deps.saveUrl();
+  showTable();
+}
+
+function showTable() {
+  shownVersion = deps.liveLog.version;
+  const { scenario, overrides, spec } = deps.app();
+  const live = { name: `live · ${pinName(scenario, overrides)}`, colour: null, metrics: spec && runMetrics(deps.liveLog, spec) };
+  const rows = pins.map((p) => ({ name: p.name, colour: p.colour, metrics: runMetrics(p.log, p.spec) }));
+  table.show([live, ...rows], { full: pins.length >= MAX_PINS, comparing });
+}
+
+function pin() {
+  const { scenario, overrides, spec } = deps.app();
+  if (!spec || !deps.liveLog.length) {
+    deps.toast('info', 'Nothing to pin yet: the run has no steps.');
+    return;
+  }
+  if (pins.length >= MAX_PINS) {
+    deps.toast('info', `At most ${MAX_PINS} pins: unpin one first.`);
+    return;
+  }
+  setPins(addPin(pins, { scenario, overrides, spec, log: stepsOfRun(deps.liveLog, spec.horizon) }));
+}
+
+// The solve gate may be busy (429 with Retry-After): try again a few times.
+async function withRetry(call) {
+  for (let attempt = 0; ; attempt++) {
+    try {
+      return await call();
+    } catch (err) {
+      if (err.code !== 'too_many_requests' || attempt >= 4) throw err;
+      await new Promise((r) => setTimeout(r, (err.retryAfter ?? 1) * 1000));
+    }
+  }
+}
+
+/** The live scenario and edits flown by each controller on the same pushes; they replace the pins. */
+async function compare() {
+  const { scenario, overrides } = deps.app();
+  const variants = CONTROLLERS.map(([name, type]) => ({ name, patch: { controller: { type } } }));
+  comparing = true;
+  showTable();
+  try {
+    const answer = await withRetry(() => api.compare({ base: mergeSpec({ scenario }, overrides), variants }));
+    let next = [];
+    for (const [i, run] of answer.runs.entries()) {
+      const name = `${scenario} · ${variants[i].name}`;
+      next = addPin(next, { name, scenario, overrides: mergeSpec(overrides, variants[i].patch), spec: run.spec, log: logOfRun(run) });
+    }
+    comparing = false;
+    setPins(next);
+  } catch (err) {
+    comparing = false;
+    showTable();
+    deps.toast('error', `Compare failed: ${err.message}${err.field ? ` (${err.field})` : ''}`);
+  }
+}
+
+// A link's pin that local storage does not hold: its settings flown again.
+async function flyAgain({ name, scenario, overrides }) {
+  const run = await withRetry(() => api.run(mergeSpec({ scenario }, overrides)));
+  return { name, scenario, overrides, spec: run.spec, log: logOfRun(run) };
+}
+
+/**
+ * The pins at load: local storage's, or when the link names pins (`linked`, null when it does
+ * not) those, from local storage where it holds them and flown again otherwise.
+ */
+export async function restore(linked) {
+  let stored = [];
+  try {
+    stored = fromStorage(localStorage.getItem(STORAGE_KEY));
+  } catch {
+    // no storage (a private window): only the link's pins
+  }
+  if (!linked) {
+    if (stored.length) setPins(stored);
+    return;
+  }
+  const { keep, fly } = matchLink(linked, stored);
+  let flown = [];
+  try {
+    flown = await Promise.all(fly.map(flyAgain));
+  } catch (err) {
+    deps.toast('error', `Could not fly the link's pins again: ${err.message}`);
+  }
+  let next = [];
+  for (const slot of keep) {
+    const { colour: _colour, ...p } = slot ?? flown.shift() ?? {}; // colours anew, in the link's order
+    if (p.log) next = addPin(next, p);
+  }
+  setPins(next);
+}
+
+/** The pins and the table as shown, for tests. */
+export const debug = () => ({
+  pins: pins.map((p) => ({ name: p.name, colour: p.colour, steps: p.log.length, scenario: p.scenario, overrides: p.overrides })),
+  comparing,
+});
