@@ -13,11 +13,12 @@ const COLUMNS = [
 
 let el = {};
 
-function button(text, title, onClick) {
+function button(text, title, onClick, label = null) {
   const b = document.createElement('button');
   b.type = 'button';
   b.textContent = text;
   b.title = title;
+  if (label) b.setAttribute('aria-label', label); // the × says nothing to a screen reader
   b.addEventListener('click', onClick);
   return b;
 }
@@ -33,7 +34,10 @@ export function init(root, on) {
   const table = document.createElement('table');
   table.id = 'pin-table';
   const head = table.createTHead().insertRow();
-  for (const text of ['run', ...COLUMNS.map((c) => c[1]), '']) head.append(Object.assign(document.createElement('th'), { textContent: text }));
+  const titles = { 'sat. steps': 'saturated steps: a rotor at a thrust limit', 'settle (s)': 'from then on within 0.1 m of the reference' };
+  for (const text of ['run', ...COLUMNS.map((c) => c[1]), '']) {
+    head.append(Object.assign(document.createElement('th'), { textContent: text, title: titles[text] ?? '' }));
+  }
   el.body = table.createTBody();
   el.unpin = on.unpin;
   root.replaceChildren(bar, table);
@@ -63,6 +67,7 @@ export function show(rows, { full, comparing }) {
     const row = el.body.insertRow();
     row.dataset.run = colour ? 'pin' : 'live';
     row.dataset.name = name;
+    row.dataset.steps = String(metrics?.steps ?? 0);
     nameCell(row, name, colour);
     for (const [key, , format] of COLUMNS) {
       const cell = row.insertCell();
@@ -72,6 +77,6 @@ export function show(rows, { full, comparing }) {
       cell.textContent = metrics ? format(v) : '';
     }
     const action = row.insertCell();
-    if (colour) action.append(button('×', `unpin ${name}`, () => el.unpin(name)));
+    if (colour) action.append(button('×', `unpin ${name}`, () => el.unpin(name), `unpin ${name}`));
   }
 }

@@ -8,7 +8,7 @@ import { mergeSpec } from './spec.js';
 import { logOfRun } from './saved_run.js';
 import { runMetrics } from './run_metrics.js';
 import {
-  MAX_PINS, STORAGE_KEY, addPin, fromStorage, matchLink, pinName, removePin, stepsOfRun, toLink, toStorage,
+  MAX_PINS, STORAGE_KEY, addPin, fromStorage, matchLink, removePin, stepsOfRun, toLink, toStorage,
 } from './pins.js';
 
 export const CONTROLLERS = [['LQR', 'lqr'], ['TV-LQR', 'tvlqr'], ['iLQR', 'ilqr'], ['MPC', 'mpc']];
@@ -52,8 +52,8 @@ function setPins(next) {
 
 function showTable() {
   shownVersion = deps.liveLog.version;
-  const { scenario, overrides, spec } = deps.app();
-  const live = { name: `live · ${pinName(scenario, overrides)}`, colour: null, metrics: spec && runMetrics(deps.liveLog, spec) };
+  const { spec } = deps.app();
+  const live = { name: 'live run', colour: null, metrics: spec && runMetrics(deps.liveLog, spec) };
   const rows = pins.map((p) => ({ name: p.name, colour: p.colour, metrics: runMetrics(p.log, p.spec) }));
   table.show([live, ...rows], { full: pins.length >= MAX_PINS, comparing });
 }

@@ -7,7 +7,7 @@ import { logOfRun } from './saved_run.js';
 
 export const MAX_PINS = 4;
 // Clear of every chart series and scene colour (plots.js, scene.js), so a pin's pixels are its own.
-export const PIN_COLOURS = ['#ff4fd8', '#2fe6a8', '#f2f25a', '#9d8bff'];
+export const PIN_COLOURS = ['#ff4fd8', '#2fe6a8', '#c6ff3d', '#6f7bff'];
 export const STORAGE_KEY = 'quadlab-pins';
 
 const short = (v) => (typeof v === 'number' ? String(Number(v.toPrecision(3))) : JSON.stringify(v));
