@@ -82,8 +82,8 @@ test('a pinned run: faded in the scene and the position chart, kept across a rel
     // A reload on another seed: the pin comes back from local storage, the live run is new.
     await page.evaluate((hash) => { window.location.hash = hash; }, hashOf('hover', 2, specB));
     await page.reload();
-    await page.waitForFunction(() => window.__quadlab.pins().pins.length === 1 && window.__quadlab.sessionId);
-    assert.equal((await pinsOf(page)).pins[0].name, pinned.name, 'the pin survived the reload');
+    await page.waitForFunction(() => window.__quadlab.sessionId && window.__quadlab.log.length > 5);
+    assert.deepEqual((await pinsOf(page)).pins.map((p) => p.name), [pinned.name], 'the pin survived the reload');
     await waitForStep(page, 300);
     assert.match(page.url(), /pins=/, 'the link names the pin');
 
