@@ -127,8 +127,10 @@ test('compare controllers: LQR, TV-LQR, iLQR and MPC on the same pushes as four 
     const rows = (await tableRows(page)).filter((r) => r.run === 'pin');
     rows.forEach((row, i) => assertRow(row, table[i], row.name));
 
-    // Every pin's faded colour in the scene and in the position chart.
+    // Every pin's faded colour in the scene and in the position chart (on the live run's time
+    // axis: 3 s of it flown first, so the chart spans some of the pins).
     await page.waitForFunction(() => window.__quadlab.sceneStats().pinPaths === 4);
+    await waitForStep(page, 300);
     const scene = await shot(page.locator('#scene canvas'), 'compare-scene');
     const chart = await shot(page.locator('#chart-position canvas'));
     for (const [i, colour] of PIN_COLOURS.entries()) {
