@@ -158,7 +158,7 @@ test('compare controllers: LQR, TV-LQR, iLQR and MPC on the same pushes as four 
     assert.doesNotMatch(decodeURIComponent(page.url()), /TV-LQR/, 'the link lost the unpinned run');
     await page.getByRole('button', { name: 'clear pins' }).click();
     await page.waitForFunction(() => window.__quadlab.pins().pins.length === 0 && !/pins=/.test(window.location.hash));
-  });
+  }, { expectedErrors: [/status of 429/] }); // a busy solve gate: the page waits its Retry-After and asks again
 });
 
 // The compare view at both sizes: the table under the charts, every row visible, nothing overlapping.

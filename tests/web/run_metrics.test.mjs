@@ -52,3 +52,10 @@ test('a live run so far: its steps only, no terminal cost before the horizon', (
   assert.equal(runMetrics(logOfRun(run), longer).steps, 101);
   assert.equal(runMetrics({ length: 0, n: [] }, run.spec), null);
 });
+
+test('a thrust limit written as one number (the panel\'s edit) holds for both rotors', () => {
+  const run = fixture.hover.runs[0];
+  const { u_min: [lo], u_max: [hi] } = run.spec.controller;
+  const scalar = { ...run.spec, controller: { ...run.spec.controller, u_min: lo, u_max: hi } };
+  assert.deepEqual(runMetrics(logOfRun(run), scalar), runMetrics(logOfRun(run), run.spec));
+});

@@ -278,7 +278,6 @@ async function main() {
   } catch (err) {
     status.toast('error', err.message);
   }
-  pinView.restore(wanted.pins ?? null);
   try {
     const names = (await api.scenarios()).scenarios.map((s) => s.name);
     gui.setScenarios(names);
@@ -288,6 +287,8 @@ async function main() {
   } catch (err) {
     status.toast('error', status.describe(err, 'could not load the scenarios'));
   }
+  // After the session's first solve: a link's pins flown again then do not queue behind it.
+  pinView.restore(wanted.pins ?? null);
 }
 
 // Debug and test hooks: read-only views of what the page holds.

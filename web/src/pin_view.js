@@ -127,9 +127,9 @@ export async function restore(linked) {
     return;
   }
   const { keep, fly } = matchLink(linked, stored);
-  let flown = [];
+  const flown = [];
   try {
-    flown = await Promise.all(fly.map(flyAgain));
+    for (const entry of fly) flown.push(await flyAgain(entry)); // one at a time: the solve gate is per core
   } catch (err) {
     deps.toast('error', `Could not fly the link's pins again: ${err.message}`);
   }

@@ -11,6 +11,8 @@ export const SETTLE_TOLERANCE = 0.1; // m, as the server's kSettleTolerance
 const AT_LIMIT = 1e-9;
 
 const limit = (v, none) => (v === null || v === undefined ? none : v);
+// A thrust limit is one number for both rotors (the panel's edits) or one per rotor (the server's).
+const perRotor = (v, none) => (Array.isArray(v) ? v : [v, v]).map((x) => limit(x, none));
 
 // Q_n: the schedule segment covering step n (the last one also covers n = N), else Q.
 function weightAt(controller, n, N) {
@@ -56,8 +58,8 @@ function cost(log, spec, end) {
 }
 
 function controls(log, spec, end) {
-  const uMin = (spec.controller.u_min ?? [null, null]).map((v) => limit(v, -Infinity));
-  const uMax = (spec.controller.u_max ?? [null, null]).map((v) => limit(v, Infinity));
+  const uMin = perRotor(spec.controller.u_min, -Infinity);
+  const uMax = perRotor(spec.controller.u_max, Infinity);
   let lo = Infinity;
   let hi = -Infinity;
   let saturated = 0;
