@@ -50,11 +50,18 @@ function setPins(next) {
   showTable();
 }
 
+// A pin's steps never change: its figures are computed once.
+const figures = new WeakMap();
+function pinMetrics(p) {
+  if (!figures.has(p.log)) figures.set(p.log, runMetrics(p.log, p.spec));
+  return figures.get(p.log);
+}
+
 function showTable() {
   shownVersion = deps.liveLog.version;
   const { spec } = deps.app();
   const live = { name: 'live run', colour: null, metrics: spec && runMetrics(deps.liveLog, spec) };
-  const rows = pins.map((p) => ({ name: p.name, colour: p.colour, metrics: runMetrics(p.log, p.spec) }));
+  const rows = pins.map((p) => ({ name: p.name, colour: p.colour, metrics: pinMetrics(p) }));
   table.show([live, ...rows], { full: pins.length >= MAX_PINS, comparing });
 }
 
