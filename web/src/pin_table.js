@@ -62,21 +62,33 @@ export function show(rows, { full, comparing }) {
   el.compare.disabled = comparing;
   el.compare.textContent = comparing ? 'comparing…' : 'compare controllers';
   el.clear.disabled = rows.length <= 1;
+  // The rows are rebuilt only when the pins change: the live row's figures change in place, so a
+  // click on an × is never lost to a rebuild under the pointer.
+  const key = JSON.stringify(rows.map((r) => [r.name, r.colour]));
+  if (key !== el.key) build(rows);
+  el.key = key;
+  rows.forEach((r, i) => fill(el.body.rows[i], r.metrics));
+}
+
+function build(rows) {
   el.body.replaceChildren();
-  for (const { name, colour, metrics } of rows) {
+  for (const { name, colour } of rows) {
     const row = el.body.insertRow();
     row.dataset.run = colour ? 'pin' : 'live';
     row.dataset.name = name;
-    row.dataset.steps = String(metrics?.steps ?? 0);
     nameCell(row, name, colour);
-    for (const [key, , format] of COLUMNS) {
-      const cell = row.insertCell();
-      cell.dataset.key = key;
-      const v = metrics?.[key];
-      cell.dataset.value = v === undefined ? '' : JSON.stringify(v);
-      cell.textContent = metrics ? format(v) : '';
-    }
+    for (const [key] of COLUMNS) row.insertCell().dataset.key = key;
     const action = row.insertCell();
     if (colour) action.append(button('×', `unpin ${name}`, () => el.unpin(name), `unpin ${name}`));
   }
+}
+
+function fill(row, metrics) {
+  row.dataset.steps = String(metrics?.steps ?? 0);
+  COLUMNS.forEach(([key, , format], k) => {
+    const cell = row.cells[k + 1];
+    const v = metrics?.[key];
+    cell.dataset.value = v === undefined ? '' : JSON.stringify(v);
+    cell.textContent = metrics ? format(v) : '';
+  });
 }

@@ -17,7 +17,8 @@ const TABLE_MS = 500; // the live row follows the run twice a second
 let pins = [];
 let comparing = false;
 let deps = {};
-let shownVersion = -1;
+let shownVersion = -1; // the live log's version and the spec the live row shows
+let shownSpec = null;
 
 /**
  * root: the #pins section. d: {liveLog (RunLog), app() (the page state: scenario, overrides,
@@ -27,7 +28,7 @@ export function init(root, d) {
   deps = d;
   table.init(root, { pin, compare, clear: () => setPins([]), unpin: (name) => setPins(removePin(pins, name)) });
   setInterval(() => {
-    if (deps.liveLog.version !== shownVersion) showTable();
+    if (deps.liveLog.version !== shownVersion || deps.app().spec !== shownSpec) showTable();
   }, TABLE_MS);
   showTable();
 }
@@ -60,6 +61,7 @@ function pinMetrics(p) {
 function showTable() {
   shownVersion = deps.liveLog.version;
   const { spec } = deps.app();
+  shownSpec = spec;
   const live = { name: 'live run', colour: null, metrics: spec && runMetrics(deps.liveLog, spec) };
   const rows = pins.map((p) => ({ name: p.name, colour: p.colour, metrics: pinMetrics(p) }));
   table.show([live, ...rows], { full: pins.length >= MAX_PINS, comparing });
