@@ -24,6 +24,7 @@ import * as sweepPanel from './sweep_panel.js';
 import { keyCommand, replayKey } from './keys.js';
 import * as replayView from './replay_view.js';
 import * as lqrInfo from './lqr_info.js';
+import * as pinView from './pin_view.js';
 
 const log = new RunLog();
 let app = createApp();
@@ -61,7 +62,7 @@ const session = new Session({
   patched: (patch, revision, editTime, view) => {
     const accepted = patchAccepted(app, patch, revision, editTime);
     app = accepted.app;
-    writeUrlState(app);
+    saveUrl();
     if (accepted.pending) status.showPending(revision); // the plan may be on screen already
     // A new controller type brings settings the panel has not seen (controller.mpc's defaults).
     if (patch.spec?.controller?.type && !session.pending) showSpec(view.spec);
@@ -74,7 +75,12 @@ function refreshPlots() {
   const live = !shown && (app.run?.status === 'running' || app.run?.status === 'holding'); // the hold law flies too
   const controller = app.spec?.controller?.type ?? app.plan?.controller;
   const limits = thrustLines(shown ? shown.spec : app.spec);
-  plots.update({ log: shown?.log ?? log, live, limits, cost: app.cost, solves: app.solves, controller });
+  plots.update({ log: shown?.log ?? log, live, limits, cost: app.cost, solves: app.solves, controller, pins: pinView.shown() });
+}
+
+// The link: the settings and the pins (once a session runs, so it names the scenario shown).
+function saveUrl() {
+  if (app.spec) writeUrlState({ ...app, pins: pinView.links() });
 }
 
 // After the log was cleared: an empty trail and charts.
@@ -200,7 +206,7 @@ async function start(scenario, overrides, speed) {
   // The first plan may have come (and been framed) while the session started: keep it in view.
   scene.frame(union(specBounds(view.spec), planBounds(app.plan)));
   showSpec(view.spec, { scenario, speed, fresh: true });
-  writeUrlState(app);
+  saveUrl();
 }
 
 async function runCommand(action) {
@@ -298,6 +304,9 @@ async function main() {
     error: (message) => status.toast('error', message),
   });
   lqrInfo.init(gui.panel());
+  pinView.init(document.querySelector('#pins'), {
+    liveLog: log, app: () => app, refresh: refreshPlots, saveUrl, toast: status.toast,
+  });
   initSweep();
   // Capture: lil-gui's buttons keep their keys from bubbling.
   window.addEventListener('keydown', onKey, true);
@@ -324,14 +333,17 @@ async function main() {
   } catch (err) {
     status.toast('error', status.describe(err, 'could not load the scenarios'));
   }
+  // After the session's first solve: a link's pins flown again then do not queue behind it.
+  pinView.restore(wanted.pins ?? null);
 }
 
 // Debug and test hooks: read-only views of what the page holds.
 window.__quadlab = {
   get app() { return app; },
   get sessionId() { return session.id; },
-  log, params: gui.params, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats,
-  vehiclePose: scene.vehiclePose, viewBox: scene.viewBox, chartZoom: plots.zoomed, replay: replayView.debug, lqrInfo: lqrInfo.debug, chartCursors: plots.cursors, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
+  log, params: gui.params, pins: pinView.debug, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats,
+  vehiclePose: scene.vehiclePose, viewBox: scene.viewBox, chartZoom: plots.zoomed, replay: replayView.debug, lqrInfo: lqrInfo.debug,
+  chartCursors: plots.cursors, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
 };
 
 main();
