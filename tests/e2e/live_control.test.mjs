@@ -307,7 +307,8 @@ describe('live control (issue 9)', () => {
       assert.deepEqual([first.ms[0], first.iterations[0]], [plan.solver.solve_ms, plan.solver.iterations]);
       await clickSlider(page, 'Q θ', 0.7);
       await page.waitForFunction(() => window.__quadlab.app.solves.n.length === 2, null, { timeout: 30_000 });
-      await page.waitForFunction(() => window.__quadlab.plotLengths().solves === 2, null, { timeout: 2000 });
+      // Drawn at the next animation frame; a loaded machine (CI under a parallel build) delays it.
+      await page.waitForFunction(() => window.__quadlab.plotLengths().solves === 2, null, { timeout: 10_000 });
       const png = PNG.sync.read(await page.locator('#chart-solves').screenshot({ path: screenshotPath('replan-chart') }));
       const ms = matches(png, ARROW, png.width / 2, png.height / 2, png.width, 40); // the solve-time line: #ffd54a
       const it = matches(png, [0x4f, 0xc3, 0xf7], png.width / 2, png.height / 2, png.width, 40);

@@ -49,14 +49,19 @@ describe('the view follows what the run does', () => {
       assert.match(await toast.textContent(), /on_end: loop/);
       const t = await debug(page, () => window.__quadlab.log.t[0]);
       assert.equal(t, 0, 'the log restarted at t = 0');
-      // Straight after a lap: the next one is 1.5 s of flight away, the reset's restart comes first.
+      // Slow the run to 0.5× (a lap is then 6 s) so that no real lap can come near the reset.
+      const id = await debug(page, () => window.__quadlab.sessionId);
+      await fetch(`${env.server.url}/api/sessions/${id}`, {
+        method: 'PATCH', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ speed: 0.5 }),
+      });
+      await page.waitForFunction(() => window.__quadlab.app.run?.speed === 0.5, null, { timeout: 5000 });
       const laps = page.locator('#toasts .toast-info', { hasText: /Lap|started over/ });
       const before = await laps.count();
       const answered = page.waitForResponse((r) => r.url().endsWith('/commands') && r.request().method() === 'POST');
       await clickButton(page, '⟲ reset');
       await answered;
       // Once answered, the log holds the new run only (state.js): wait until it has flown a while.
-      await page.waitForFunction(() => window.__quadlab.log.t.at(-1) > 0.4, null, { timeout: 5000 });
+      await page.waitForFunction(() => window.__quadlab.log.t.at(-1) > 0.3, null, { timeout: 5000 });
       assert.ok(await debug(page, () => window.__quadlab.log.t.at(-1)) < 1.5, 'still in the first lap after the reset');
       assert.equal(await laps.count(), before, 'a reset we asked for is no lap');
     });

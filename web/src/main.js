@@ -2,6 +2,9 @@
 // the page state (app.js), the scene, the plots and the status bar; panel edits and dragged
 // targets → coalesced PATCHes; the timeline replays the run so far or a saved run (replay_view.js).
 import './style.css';
+import './sweep.css';
+import './view.css';
+import './pins.css';
 import * as api from './api.js';
 import {
   createApp, patchAccepted, planArrived, planRendered, runArrived, solverProgress, specEdited, starting, withMetrics,
