@@ -123,6 +123,12 @@ int worker_count(const AppConfig& c) {
   return std::max<int>(c.threads, static_cast<int>(c.sessions.max_sessions) + c.rest_workers);
 }
 
+// Live sessions' background re-solves share the gate of POST /api/runs.
+SessionConfig gated(SessionConfig c, SolveGate& gate) {
+  c.session.gate = &gate;
+  return c;
+}
+
 SweepManagerConfig sweep_config(const AppConfig& c, SolveGate& gate) {
   SweepManagerConfig s;
   s.dir = c.sweep_dir;
@@ -138,9 +144,9 @@ SweepManagerConfig sweep_config(const AppConfig& c, SolveGate& gate) {
 
 App::App(AppConfig config)
     : config_(std::move(config)),
-      sessions_(config_.sessions),
       solves_(std::make_unique<SolveGate>(
           config_.max_solves > 0 ? config_.max_solves : int(std::max(2u, std::thread::hardware_concurrency())))),
+      sessions_(gated(config_.sessions, *solves_)),
       streams_(std::make_unique<StreamGate>(worker_count(config_) - config_.rest_workers, config_.streams_per_session)),
       sweeps_(std::make_unique<SweepManager>(sweep_config(config_, *solves_))),
       http_(worker_count(config_), config_.connections),

@@ -50,8 +50,8 @@ class App {
   void install_handlers();
 
   AppConfig config_;
+  std::unique_ptr<SolveGate> solves_;   // before sessions_: their re-planners wait on it until they stop
   SessionManager sessions_;             // declared before http_: handlers use it until http_ is gone
-  std::unique_ptr<SolveGate> solves_;
   std::unique_ptr<StreamGate> streams_;
   std::unique_ptr<SweepManager> sweeps_;  // after solves_: its workers hold the gate's slots
   GuardedServer http_;

@@ -8,6 +8,7 @@
 #include "live_limits.hpp"
 #include "live_mpc.hpp"
 #include "session.hpp"
+#include "solve_gate.hpp"
 
 namespace quadlab::server {
 
@@ -124,18 +125,27 @@ void Session::replan_loop() {
     };
     std::shared_ptr<FlightPlan> result;
     std::string failure;
+    bool gated_out = false;  // superseded (or stopped) while waiting for a solve slot
     try {
-      if (receding)
-        result = mpc.solve(spec, epoch, revision, spec_revision, z, n, callback);
-      else
-        result = plan_flight(spec, revision, spec_revision, z, n, callback, warm);
+      // A re-solve somebody asked for (a PATCH, MPC's full first solve after it) counts against the
+      // one-solve-per-core cap like POST /api/runs; MPC's own short window re-plans do not.
+      const auto superseded = [&] { return stop_requested_.load() || request_id_.load() != request; };
+      std::optional<SolveGate::Wait> slot;
+      if (settings_.gate && !continuous) slot.emplace(*settings_.gate, superseded);
+      gated_out = slot && !slot->ok();  // counted as superseded below
+      if (!gated_out) {
+        if (receding)
+          result = mpc.solve(spec, epoch, revision, spec_revision, z, n, callback);
+        else
+          result = plan_flight(spec, revision, spec_revision, z, n, callback, warm);
+      }
     } catch (const std::exception& e) {
       failure = e.what();
     }
 
     lock.lock();
     if (stopping_) return;
-    if (request != request_id_.load() || (!from_start && epoch != epoch_)) {
+    if (gated_out || request != request_id_.load() || (!from_start && epoch != epoch_)) {
       ++solves_.superseded;  // a newer request is pending, or a reset made the start state void
       continue;
     }

@@ -14,6 +14,8 @@
 
 namespace quadlab::server {
 
+class SolveGate;  // solve_gate.hpp
+
 using Vec3 = Eigen::Matrix<double, 3, 1>;
 
 enum class SessionAction { pause, resume, reset, step, push };
@@ -43,6 +45,9 @@ struct SessionSettings {
   // Steps of the current run kept for GET .../recording (run_recording.hpp): the longest horizon a
   // spec may have (kMaxHorizon), 1000 s at dt = 0.01; past it the recording says it is truncated.
   std::size_t record_capacity = 100'000;
+  // Background re-solves after a PATCH take a slot of this gate (null: ungated). MPC's own
+  // window re-plans do not: each is a few bounded iterations (docs/API.md, "Limits").
+  SolveGate* gate = nullptr;
 };
 
 // Re-planning counters, for the session view (and the tests that check solves are not queued).

@@ -1,7 +1,9 @@
 #pragma once
-// A cap on concurrent solves (docs/API.md, "Limits"), shared by two kinds of work:
+// A cap on concurrent solves (docs/API.md, "Limits"), shared by three kinds of work:
 //  - interactive: POST /api/runs and the first plan of POST /api/sessions, on request threads.
 //    Past the cap they answer 429 at once instead of queueing work behind the CPU.
+//  - background: a live session's re-solve after a PATCH (its PATCH was already answered). It
+//    waits for a slot, as a waiter batch work yields to, until it is superseded.
 //  - batch: sweep workers (server/sweep), which hold a slot per run and give it back at their next
 //    run boundary whenever an interactive request waits.
 // An interactive request that finds every slot taken while some are held by batch work waits up to
@@ -32,6 +34,22 @@ class SolveGate {
     }
     Slot(const Slot&) = delete;
     Slot& operator=(const Slot&) = delete;
+    bool ok() const { return ok_; }
+
+   private:
+    SolveGate& gate_;
+    bool ok_;
+  };
+
+  // A background solve's slot: waits for one until stop() turns true (then ok() is false).
+  class Wait {
+   public:
+    Wait(SolveGate& gate, const std::function<bool()>& stop) : gate_(gate), ok_(gate.enter_background(stop)) {}
+    ~Wait() {
+      if (ok_) gate_.leave(false);
+    }
+    Wait(const Wait&) = delete;
+    Wait& operator=(const Wait&) = delete;
     bool ok() const { return ok_; }
 
    private:
@@ -91,6 +109,20 @@ class SolveGate {
     return ok;
   }
 
+  bool enter_background(const std::function<bool()>& stop) {
+    constexpr std::chrono::milliseconds kPoll{20};  // how soon a waiting solve sees stop()
+    if (try_enter()) return true;
+    waiting_.fetch_add(1);  // batch workers give their slots back at their next run boundary
+    bool ok = false;
+    {
+      std::unique_lock lock(mutex_);
+      while (!(ok = try_enter()) && !(stop && stop())) freed_.wait_for(lock, kPoll);
+    }
+    waiting_.fetch_sub(1);
+    freed_.notify_all();
+    return ok;
+  }
+
   bool enter_batch(const std::function<bool()>& stop) {
     constexpr std::chrono::milliseconds kPoll{20};  // how soon a waiting worker sees stop()
     std::unique_lock lock(mutex_);
@@ -116,7 +148,7 @@ class SolveGate {
   const int limit_;
   std::atomic<int> running_{0};
   std::atomic<int> batch_{0};
-  std::atomic<int> waiting_{0};  // interactive requests waiting for a batch worker to yield
+  std::atomic<int> waiting_{0};  // interactive and background solves waiting for a batch worker to yield
   std::mutex mutex_;
   std::condition_variable freed_;
 };
