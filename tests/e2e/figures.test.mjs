@@ -59,6 +59,10 @@ describe('dashboard figures', () => {
         const slowest = assets.reduce((a, b) => (b.duration > a.duration ? b : a));
         return {
           dom: nav.domContentLoadedEventEnd,
+          // The page's own stages (main.js, session.js): where the time to the first frame goes.
+          marks: Object.fromEntries(performance.getEntriesByType('mark')
+            .filter((m) => m.name.startsWith('quadlab:')).map((m) => [m.name.slice(8), Math.round(m.startTime)])),
+          responseEnd: nav.responseEnd,
           load: nav.loadEventEnd,
           frame: window.__quadlab.app.metrics.firstFrameMs,
           slowest: { name: slowest.name.split('/').pop(), ms: slowest.duration, bytes: slowest.encodedBodySize },
@@ -70,6 +74,7 @@ describe('dashboard figures', () => {
       report('page load: DOMContentLoaded', load.dom, 'ms');
       report('page load: load event', load.load, 'ms');
       report('page load: first streamed frame on screen (after its render)', load.frame, 'ms');
+      report('page load: stages (ms after navigation)', { html: Math.round(load.responseEnd), ...load.marks });
       assert.deepEqual(load.uncompressed, []);
 
       const sample = () => debug(page, () => ({

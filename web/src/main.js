@@ -270,16 +270,25 @@ function initSweep() {
   });
 }
 
+// Page-load stages as performance marks (the browser suite reports them: tests/e2e/figures.test.mjs).
+const mark = (name) => performance.mark(`quadlab:${name}`);
+
 async function main() {
+  mark('main');
   status.init(document);
   scene.init(document.querySelector('#scene'), {
     onPush,
     onTargetDrag: (handle, x, y) => gui.editFromScene(targetPatch(app.spec, handle, x, y)),
     onPlanDrawn: (revision, time) => { app = planRendered(app, revision, time); },
     // The first streamed frame is on screen once the render after its pose has run.
-    onVehicleDrawn: (time) => { app = withMetrics(app, { firstFrameMs: app.metrics.firstFrameMs ?? time }); },
+    onVehicleDrawn: (time) => {
+      if (app.metrics.firstFrameMs === null) mark('first-frame');
+      app = withMetrics(app, { firstFrameMs: app.metrics.firstFrameMs ?? time });
+    },
   });
+  mark('scene');
   plots.init(document);
+  mark('plots');
   document.querySelector('#fit-view').addEventListener('click', fitView);
   const sceneBox = document.querySelector('#scene');
   sceneBox.addEventListener('pointerdown', () => (pointerHeld = true));
@@ -327,7 +336,9 @@ async function main() {
     status.toast('error', err.message);
   }
   try {
+    mark('wired');
     const { scenarios } = await api.scenarios();
+    mark('scenarios');
     const names = scenarios.map((s) => s.name);
     gui.setScenarios(scenarios);
     const first = linkedStart(wanted, names);

@@ -23,6 +23,7 @@ export class Session {
     const token = ++this.starts;
     await this.stop();
     const view = await api.createSession(spec, speed);
+    performance.mark('quadlab:session-created');
     if (token !== this.starts) {
       // The user picked another scenario while this one was being created.
       await api.deleteSession(view.id).catch(() => {});
