@@ -94,4 +94,22 @@ describe('the view follows what the run does', () => {
       assert.ok(await page.locator('#charts-follow').isHidden());
     });
   });
+
+  test('a window narrowed from 1280 to 1024 px keeps every chart\'s legend inside its box', async () => {
+    await withPage('#scenario=flip', async (page) => {
+      await page.setViewportSize({ width: 1024, height: 768 });
+      await page.waitForFunction(() => {
+        const boxes = [...document.querySelectorAll('#charts .chart')].filter((b) => b.offsetParent);
+        return boxes.length >= 4 && boxes.every((b) => {
+          const root = b.querySelector('.uplot');
+          return !root || root.getBoundingClientRect().bottom <= b.getBoundingClientRect().bottom + 1;
+        });
+      }, null, { timeout: 5000 }).catch(() => {});
+      const cut = await page.evaluate(() => [...document.querySelectorAll('#charts .chart')].filter((b) => b.offsetParent).map((b) => {
+        const root = b.querySelector('.uplot');
+        return root && { id: b.id, over: Math.round(root.getBoundingClientRect().bottom - b.getBoundingClientRect().bottom) };
+      }).filter((c) => c && c.over > 1));
+      assert.deepEqual(cut, [], 'charts whose legend runs past the bottom of their box (px)');
+    });
+  });
 });

@@ -110,10 +110,18 @@ function drawCursor(id, u) {
 
 function makeChart(box, options, data) {
   const plot = new uPlot({ ...options, width: box.clientWidth, height: 100 }, data, box);
+  // The legend wraps to the chart's width, which uPlot applies only after setSize returns: once
+  // the new width is in place, measure the legend again (a window narrowed from 1280 to 1024 px
+  // cut the wrapped legend off).
+  let legendUsed = null;
   const fit = () => {
-    const legend = plot.root.querySelector('.u-legend')?.offsetHeight ?? 0;
-    plot.setSize({ width: box.clientWidth, height: Math.max(60, box.clientHeight - legend - 4) });
+    legendUsed = plot.root.querySelector('.u-legend')?.offsetHeight ?? 0;
+    plot.setSize({ width: box.clientWidth, height: Math.max(60, box.clientHeight - legendUsed - 4) });
   };
+  plot.hooks.setSize = [...(plot.hooks.setSize ?? []), () => {
+    const legend = plot.root.querySelector('.u-legend')?.offsetHeight ?? 0;
+    if (legendUsed !== null && legend !== legendUsed) requestAnimationFrame(fit);
+  }];
   new ResizeObserver(fit).observe(box);
   fit();
   return plot;
