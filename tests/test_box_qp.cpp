@@ -54,6 +54,29 @@ TEST(BoxQp, MatchesExhaustiveActiveSetsOnRandomProblems) {
   }
 }
 
+// A positive definite H takes the closed form, which skips infinite bounds: thrust limits may be
+// one-sided (only u_max, say).
+TEST(BoxQp, OneSidedBoxesMatchExhaustiveActiveSets) {
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int trial = 0; trial < 5000; ++trial) {
+    Mat2 M;
+    M << n(rng), n(rng), n(rng), n(rng);
+    const Mat2 H = M * M.transpose() + 0.01 * Mat2::Identity();
+    const Vec2 g(3 * n(rng), 3 * n(rng));
+    const bool upper_only = trial % 2 == 0;
+    const Vec2 lo = upper_only ? Vec2::Constant(-inf) : Vec2(-std::abs(n(rng)), -std::abs(n(rng)));
+    const Vec2 hi = upper_only ? Vec2(std::abs(n(rng)), std::abs(n(rng))) : Vec2::Constant(inf);
+    const BoxQpResult r = box_qp(H, g, lo, hi, Vec2::Zero());
+    ASSERT_TRUE(r.ok);
+    ASSERT_TRUE(r.x.allFinite()) << "trial " << trial;
+    EXPECT_TRUE((r.x.array() >= lo.array()).all() && (r.x.array() <= hi.array()).all());
+    const double best = brute_force_minimum(H, g, lo, hi);
+    EXPECT_LE(value(H, g, r.x), best + 1e-9 * (1 + std::abs(best))) << "trial " << trial;
+  }
+}
+
 TEST(BoxQp, InactiveBoxGivesTheNewtonStep) {
   Mat2 H;
   H << 2, 0.5, 0.5, 1;

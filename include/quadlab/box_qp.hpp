@@ -3,6 +3,7 @@
 // projected-Newton method of Tassa, Mansard & Todorov, "Control-Limited Differential Dynamic
 // Programming" (ICRA 2014), Algorithm 3. It is the QP that the box-constrained backward pass solves
 // for the feedforward step k at each stage.
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -85,11 +86,52 @@ inline Vec2 face_enumeration(const Mat2& H, const Vec2& g, const Vec2& lo, const
   return best_x;
 }
 
+// The free set at x: a coordinate is clamped when it sits at a bound and the gradient pushes outward.
+inline void mark_free(const Mat2& H, const Vec2& g, const Vec2& lo, const Vec2& hi, BoxQpResult& r) {
+  const Vec2 grad = g + H * r.x;
+  for (int i = 0; i < 2; ++i)
+    r.free[i] = !((r.x[i] <= lo[i] && grad[i] > 0.0) || (r.x[i] >= hi[i] && grad[i] < 0.0));
+}
+
+// The exact minimiser for a positive definite H, given H⁻¹. The problem is then strictly convex:
+// the minimum is the Newton point −H⁻¹g if that lies in the box, and otherwise on the boundary,
+// i.e. on one of the four edges, where it is the edge's 1-D minimiser clamped to the edge.
+inline void box_qp_convex(const Mat2& H, const Mat2& H_inv, const Vec2& g, const Vec2& lo, const Vec2& hi,
+                          BoxQpResult& r) {
+  r.x = -(H_inv * g);
+  if ((r.x.array() >= lo.array()).all() && (r.x.array() <= hi.array()).all()) {
+    r.free = {true, true};
+    return;
+  }
+  double best = INFINITY;
+  for (int i = 0; i < 2; ++i) {  // edge: coordinate i held at a bound, j = 1 − i free
+    const int j = 1 - i;
+    for (const double bound : {lo[i], hi[i]}) {
+      if (!std::isfinite(bound)) continue;
+      Vec2 x;
+      x[i] = bound;
+      x[j] = std::clamp(-(g[j] + H(j, i) * bound) / H(j, j), lo[j], hi[j]);
+      const double v = qp_value(H, g, x);
+      if (v < best) {
+        best = v;
+        r.x = x;
+      }
+    }
+  }
+  mark_free(H, g, lo, hi, r);
+}
+
 }  // namespace detail
 
-// x0 warm-starts the search (the previous iteration's k is a good guess).
+// x0 warm-starts the search (the previous iteration's k is a good guess). A positive definite H
+// (the usual case: Quu + μI) takes the closed form instead, exact and about ten times cheaper.
 inline BoxQpResult box_qp(const Mat2& H, const Vec2& g, const Vec2& lo, const Vec2& hi, const Vec2& x0,
                           int max_iterations = 50) {
+  if (Mat2 H_inv; spd_inverse(H, H_inv)) {
+    BoxQpResult r;
+    detail::box_qp_convex(H, H_inv, g, lo, hi, r);
+    return r;
+  }
   constexpr double kMinGradNorm = 1e-8, kMinRelImprove = 1e-8, kArmijo = 0.1, kStepDecrease = 0.6,
                    kMinStep = 1e-22;
   BoxQpResult r;
@@ -136,9 +178,7 @@ inline BoxQpResult box_qp(const Mat2& H, const Vec2& g, const Vec2& lo, const Ve
   // the exact answer is cheap, so fall back to it whenever the KKT conditions fail.
   if (!detail::kkt_holds(H, g, lo, hi, r.x)) r.x = detail::face_enumeration(H, g, lo, hi);
   // Report the free set at the solution, which the feedback gain K needs.
-  const Vec2 grad = g + H * r.x;
-  for (int i = 0; i < 2; ++i)
-    r.free[i] = !((r.x[i] <= lo[i] && grad[i] > 0.0) || (r.x[i] >= hi[i] && grad[i] < 0.0));
+  detail::mark_free(H, g, lo, hi, r);
   return r;
 }
 
