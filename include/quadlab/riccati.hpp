@@ -207,10 +207,18 @@ inline bool riccati_step(const LqStage& s, Value& V, double mu, bool boxed, Mat2
     k[0] = -(S_inv(0, 0) * Qu0 + S_inv(0, 1) * Qu1);
     k[1] = -(S_inv(1, 0) * Qu0 + S_inv(1, 1) * Qu1);
   } else {
-    const BoxQpResult qp = box_qp(S, Qu, du_min, du_max, k);
-    if (!qp.ok) return false;
+    // S positive definite (the usual case): the box QP in closed form with this S⁻¹, which the
+    // gain then reuses; otherwise box_qp decides whether the free set alone is still convex.
+    BoxQpResult qp;
+    const bool convex = spd_inverse(S, S_inv);
+    if (convex) {
+      detail::box_qp_convex(S, S_inv, Qu, du_min, du_max, qp);
+    } else {
+      qp = box_qp(S, Qu, du_min, du_max, k);
+      if (!qp.ok) return false;
+    }
     k = qp.x;
-    full = qp.free[0] && qp.free[1] && spd_inverse(S, S_inv);
+    full = qp.free[0] && qp.free[1] && convex;
     if (!full) {  // a clamped control does not respond to δz to first order
       const double f0 = qp.free[0] ? -1.0 / S(0, 0) : 0.0, f1 = qp.free[1] ? -1.0 / S(1, 1) : 0.0;
       for (int j = 0; j < 6; ++j) {
