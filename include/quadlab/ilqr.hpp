@@ -158,6 +158,7 @@ class IlqrSolver {
     if (!euler_) stages_.resize(N_);
     // Stage costs are ½ weighted squares, never negative, when the weights are not: then a
     // rollout whose running cost already reaches the incumbent's can stop early.
+    limited_ = problem.limited();
     costs_nonnegative_ = (problem.r.array() >= 0.0).all();
     for (const Vec6& q : problem.q) costs_nonnegative_ = costs_nonnegative_ && (q.array() >= 0.0).all();
     mu_ = 0.0;
@@ -204,12 +205,20 @@ class IlqrSolver {
     z_new_[0] = problem_->z0;
     double J = 0.0;
     for (int n = 0; n < N_; ++n) {
-      u_new_[n] = clamp(sol_.u[n] + alpha * sol_.k[n] + sol_.K[n] * (z_new_[n] - sol_.z[n]));
+      u_new_[n] = sol_.u[n] + alpha * sol_.k[n] + feedback(sol_.K[n], z_new_[n] - sol_.z[n]);
+      if (limited_) u_new_[n] = clamp(u_new_[n]);
       J += advance(n, z_new_[n], u_new_[n], z_new_[n + 1], sc_new_[n]);
       if (!sane(z_new_[n + 1]) || !(J < J_reject)) return INFINITY;
     }
     J += problem_->terminal_cost(z_new_[N_]);
     return std::isfinite(J) ? J : INFINITY;
+  }
+
+  // K δz summed as a tree rather than column after column: it sits on the rollout's serial chain
+  // z_n → u_n → z_{n+1}, whose latency (not its flops) bounds the forward pass.
+  static Vec2 feedback(const Mat26& K, const Vec6& dz) {
+    return (K.col(0) * dz[0] + K.col(1) * dz[1]) + (K.col(2) * dz[2] + K.col(3) * dz[3]) +
+           (K.col(4) * dz[4] + K.col(5) * dz[5]);
   }
 
   void accept(double cost_new) {
@@ -314,6 +323,7 @@ class IlqrSolver {
   double delta_ = 1.0;
   bool linearized_ = false;  // stages_ (dense path) describe the current trajectory
   bool costs_nonnegative_ = true;
+  bool limited_ = false;  // the problem has a thrust box: the forward pass clamps
   std::vector<LqStage> stages_;  // dense path only
   std::vector<Vec6> z_new_;
   std::vector<Vec2> u_new_;
