@@ -43,36 +43,41 @@ inline Mat26 lqr_gain(const Mat6& A, const Mat62& B, const Mat2& R, const Mat6& 
 
 // Solves W X = [R1 R2] for two 6×6 right-hand sides by Gaussian elimination with partial pivoting,
 // in fixed-size loops. Eigen's PartialPivLU::solve sends a 6×6 right-hand side through its general
-// blocked triangular solver and packing kernels, which took most of the DARE's time.
-inline bool solve6_two(Mat6 W, Mat6& R1, Mat6& R2) {
+// blocked triangular solver and packing kernels, which took most of the DARE's time. The
+// elimination runs on the transposes, so that its row operations touch contiguous columns (the
+// same arithmetic, element by element).
+inline bool solve6_two(const Mat6& W, Mat6& R1, Mat6& R2) {
+  Mat6 Wt = W.transpose(), T1 = R1.transpose(), T2 = R2.transpose();
   for (int c = 0; c < 6; ++c) {
     int piv = c;
     for (int r = c + 1; r < 6; ++r)
-      if (std::abs(W(r, c)) > std::abs(W(piv, c))) piv = r;
-    if (!(W(piv, c) != 0.0)) return false;
+      if (std::abs(Wt(c, r)) > std::abs(Wt(c, piv))) piv = r;
+    if (!(Wt(c, piv) != 0.0)) return false;
     if (piv != c) {
-      W.row(c).swap(W.row(piv));
-      R1.row(c).swap(R1.row(piv));
-      R2.row(c).swap(R2.row(piv));
+      Wt.col(c).swap(Wt.col(piv));
+      T1.col(c).swap(T1.col(piv));
+      T2.col(c).swap(T2.col(piv));
     }
-    const double inv = 1.0 / W(c, c);
+    const double inv = 1.0 / Wt(c, c);
     for (int r = c + 1; r < 6; ++r) {
-      const double f = W(r, c) * inv;
+      const double f = Wt(c, r) * inv;
       if (f == 0.0) continue;
-      for (int j = c + 1; j < 6; ++j) W(r, j) -= f * W(c, j);
-      R1.row(r) -= f * R1.row(c);
-      R2.row(r) -= f * R2.row(c);
+      for (int j = c + 1; j < 6; ++j) Wt(j, r) -= f * Wt(j, c);
+      T1.col(r) -= f * T1.col(c);
+      T2.col(r) -= f * T2.col(c);
     }
   }
   for (int c = 5; c >= 0; --c) {
-    const double inv = 1.0 / W(c, c);
-    R1.row(c) *= inv;
-    R2.row(c) *= inv;
+    const double inv = 1.0 / Wt(c, c);
+    T1.col(c) *= inv;
+    T2.col(c) *= inv;
     for (int r = 0; r < c; ++r) {
-      R1.row(r) -= W(r, c) * R1.row(c);
-      R2.row(r) -= W(r, c) * R2.row(c);
+      T1.col(r) -= Wt(c, r) * T1.col(c);
+      T2.col(r) -= Wt(c, r) * T2.col(c);
     }
   }
+  R1 = T1.transpose();
+  R2 = T2.transpose();
   return true;
 }
 
