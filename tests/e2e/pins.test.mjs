@@ -64,6 +64,25 @@ const waitForStep = (page, n) => page.waitForFunction((k) => {
   return log.length && log.n[log.length - 1] >= k;
 }, n, { timeout: 30_000, polling: 100 });
 
+// The circle loops (on_end: loop) every 2.5 s at 4×: a shot taken just after a loop shows a
+// chart of 0.2 s where the pins lie under the live line (seen in CI). Pause the run between
+// step n and the loop, the charts then show the whole run so far; a loop that came first is
+// flown again.
+async function pauseAfterStep(page, n) {
+  const id = await debug(page, () => window.__quadlab.sessionId);
+  const command = (action) => fetch(`${env.server.url}/api/sessions/${id}/commands`, {
+    method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ action }),
+  });
+  for (let attempt = 0; attempt < 3; attempt++) {
+    await waitForStep(page, n);
+    await command('pause');
+    await page.waitForFunction(() => window.__quadlab.app.run?.status === 'paused', null, { timeout: 5000 });
+    if (await debug(page, (k) => window.__quadlab.log.n.at(-1) >= k, n)) return;
+    await command('resume');
+  }
+  assert.fail(`the run kept looping before step ${n}`);
+}
+
 test('a pinned run: faded in the scene and the position chart, kept across a reload, its row the server\'s figures for that run', async () => {
   const disturbance = { enabled: true, magnitude: 3, period_steps: 100 };
   const specA = { horizon: 300, disturbance: { ...disturbance, seed: 3 } };
@@ -130,7 +149,7 @@ test('compare controllers: LQR, TV-LQR, iLQR and MPC on the same pushes as four 
     // Every pin's faded colour in the scene and in the position chart (on the live run's time
     // axis: 3 s of it flown first, so the chart spans some of the pins).
     await page.waitForFunction(() => window.__quadlab.sceneStats().pinPaths === 4);
-    await waitForStep(page, 300);
+    await pauseAfterStep(page, 300);
     const scene = await shot(page.locator('#scene canvas'), 'compare-scene');
     const chart = await shot(page.locator('#chart-position canvas'));
     for (const [i, colour] of PIN_COLOURS.entries()) {
