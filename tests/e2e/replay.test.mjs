@@ -64,6 +64,14 @@ function dropFile(page, name, text) {
   }, [name, text]);
 }
 
+// The live run paused after `steps` steps, its charts settled.
+async function pausedAfter(page, steps) {
+  await waitForSteps(page, steps);
+  await clickButton(page, 'pause');
+  await page.waitForFunction(() => window.__quadlab.app.run?.status === 'paused');
+  await sleep(300);
+}
+
 describe('replay', { concurrency: false }, () => {
   test('the scrubber shows the recorded pose, trail and thrust at a step; live frames do not move it', async () => {
     await withPage('#scenario=circle', async (page) => {
@@ -102,11 +110,7 @@ describe('replay', { concurrency: false }, () => {
 
   test('every time chart draws a cursor at the shown t, and hovering a chart moves the scrubber', async () => {
     await withPage('#scenario=circle', async (page) => {
-      await waitForSteps(page, 300);
-      // Paused, the charts' x range stops growing: the cursor stays where it was drawn.
-      await clickButton(page, 'pause');
-      await page.waitForFunction(() => window.__quadlab.app.run?.status === 'paused');
-      await sleep(300);
+      await pausedAfter(page, 300); // paused, the charts' x range stops growing: the cursor stays where it was drawn
       await scrubber(page).fill('200');
       await page.waitForFunction((charts) => charts.every((id) => window.__quadlab.chartCursors()[id]), TIME_CHARTS);
       const { cursors, t } = await debug(page, () => ({ cursors: window.__quadlab.chartCursors(), t: window.__quadlab.log.t[200] }));
@@ -131,6 +135,40 @@ describe('replay', { concurrency: false }, () => {
       const after = await debug(page, () => window.__quadlab.chartCursors().attitude);
       await page.waitForFunction((ts) => window.__quadlab.chartCursors().attitude?.t === ts, shown);
       assert.ok(after, 'the other charts follow the hover');
+    });
+  });
+
+  test('from live, a click on a chart replays from its t; a drag-zoom or a double-click does not', async () => {
+    await withPage('#scenario=circle', async (page) => {
+      await pausedAfter(page, 300);
+      const over = await page.locator('#chart-velocity .u-over').boundingBox();
+      const y = over.y + over.height / 2;
+      // A drag zooms and a double-click undoes it: neither leaves live.
+      await page.mouse.move(over.x + 0.2 * over.width, y);
+      await page.mouse.down();
+      await page.mouse.move(over.x + 0.6 * over.width, y, { steps: 5 });
+      await page.mouse.up();
+      await page.waitForFunction(() => window.__quadlab.chartZoom() !== null);
+      await page.mouse.dblclick(over.x + 0.5 * over.width, y);
+      await page.waitForFunction(() => window.__quadlab.chartZoom() === null);
+      await sleep(500); // past the click's wait for a second one
+      assert.equal((await replayState(page)).mode, 'live', 'a drag and a double-click stay live');
+      // Hovering alone stays live too.
+      await page.mouse.move(over.x + 0.45 * over.width, y);
+      await sleep(400);
+      assert.equal((await replayState(page)).mode, 'live', 'a hover stays live');
+      const [tMin, tMax] = (await debug(page, () => window.__quadlab.plotRanges())).velocity;
+      await page.mouse.click(over.x + 0.4 * over.width, y);
+      await page.waitForFunction(() => window.__quadlab.replay().mode === 'replay');
+      const state = await replayState(page);
+      assert.equal(state.source, 'live');
+      const expected = tMin + 0.4 * (tMax - tMin);
+      const shown = await debug(page, (i) => window.__quadlab.log.t[i], state.index);
+      assert.ok(Math.abs(shown - expected) < 0.03, `clicked t ≈ ${expected.toFixed(3)}, scrubber at t = ${shown}`);
+      const { n, pose } = await debug(page, (i) => ({ n: window.__quadlab.log.n[i], pose: window.__quadlab.vehiclePose() }), state.index);
+      const rec = await recording(page);
+      assertPose(pose, rec.z[n], rec.u[n], `clicked step ${n}`);
+      assert.equal(await page.locator('#status-scope').isVisible(), false, 'replaying the live run: the pills are its own');
     });
   });
 
@@ -197,6 +235,11 @@ describe('replay', { concurrency: false }, () => {
       }, [run.t[0], run.t.at(-1)]);
       assert.equal((await debug(page, () => window.__quadlab.chartCursors())).position.t, run.t[middle]);
       await page.locator('#timeline').getByText(/replay of flip-run\.json · t = /).waitFor();
+      // The pills still describe the live session (hover), and say so.
+      const scope = page.locator('#status-scope');
+      assert.equal(await scope.isVisible(), true, 'the status bar says its pills are the live session\'s');
+      assert.equal(await scope.textContent(), 'live session:');
+      assert.equal(await page.locator('#statusbar').getAttribute('data-replaying'), 'file');
       await sleep(200);
       await page.screenshot({ path: screenshotPath('replay') });
       // The README's picture of replay: only when asked, so a test run leaves the tree clean.
@@ -216,6 +259,7 @@ describe('replay', { concurrency: false }, () => {
       await page.getByRole('button', { name: 'Back to live' }).click();
       const live = await debug(page, () => ({ pose: window.__quadlab.vehiclePose(), last: window.__quadlab.log.last }));
       assertPose(live.pose, live.last.z, live.last.u, 'back from the saved run');
+      assert.equal(await page.locator('#status-scope').isVisible(), false, 'live again: no scope label');
     });
   });
 

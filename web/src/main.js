@@ -295,6 +295,7 @@ async function main() {
   window.addEventListener('pointerup', () => (pointerHeld = false));
   replayView.init(document, {
     liveLog: log, liveSpec: () => app.spec, refresh: refreshPlots, showLive, toast: status.toast,
+    fileShown: status.scopeToLive,
   });
   gui.init(document.querySelector('#controls'), {
     scenario: (name) => start(name, {}, app.speed),

@@ -79,6 +79,9 @@ let cursorT = null; // the replayed t: a line on every time chart (null: none)
 let cursorMoved = false;
 const cursorsDrawn = {}; // id → {t, x (CSS px from the canvas's left)} as last drawn, for tests
 let hover = () => {};
+let pick = () => {};
+const PICK_SLOP_PX = 3; // a press that moves further is a drag-zoom, not a click
+const PICK_DELAY_MS = 250; // a second click within this is a double-click (undo the zoom), not a pick
 const CURSOR = '#ffffff'; // no series is white
 // A drag over a time chart zooms every time chart to its t range, and the zoom holds while live
 // (the rolling window stops) until a double-click or the "follow" button.
@@ -143,6 +146,7 @@ export function init(root) {
     // Hovering a chart reports its t (the replay moves there); offsetX is within the plotting area.
     plot.over.addEventListener('mousemove', (e) => hover(plot.posToVal(e.offsetX, 'x')));
     plot.over.addEventListener('dblclick', () => setZoom(null));
+    listenForPicks(plot);
     charts.set(chart.id, { plot, chart });
   }
   zoomButton = document.createElement('button');
@@ -230,6 +234,24 @@ export const zoomed = () => zoom && { ...zoom };
 /** onT(t) is called with the t under the mouse while it moves over a time chart. */
 export function onHover(onT) {
   hover = onT;
+}
+
+/** onT(t) is called with the t clicked on a time chart (a click, not a drag or a double-click). */
+export function onPick(onT) {
+  pick = onT;
+}
+
+// A single click, told apart from a drag-zoom (it moved) and from a double-click (a second one came).
+function listenForPicks(plot) {
+  let downX = NaN;
+  let timer = null;
+  plot.over.addEventListener('mousedown', (e) => { downX = e.offsetX; });
+  plot.over.addEventListener('click', (e) => {
+    clearTimeout(timer);
+    if (e.detail !== 1 || Math.abs(e.offsetX - downX) > PICK_SLOP_PX) return;
+    const t = plot.posToVal(e.offsetX, 'x');
+    timer = setTimeout(() => pick(t), PICK_DELAY_MS);
+  });
 }
 
 function draw() {

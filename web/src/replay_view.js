@@ -15,7 +15,8 @@ let loops = 0; // the newest playback loop's number: an older loop stops
 
 /**
  * root: the document. d: {liveLog (RunLog), liveSpec() (the session's spec), refresh() (redraw
- * the charts), showLive() (draw the live vehicle, trail and reference again), toast(kind, text)}.
+ * the charts), showLive() (draw the live vehicle, trail and reference again), toast(kind, text),
+ * fileShown(name) (a saved run is on screen; null: no longer)}.
  */
 export function init(root, d) {
   deps = d;
@@ -28,6 +29,11 @@ export function init(root, d) {
   });
   plots.onHover((t) => {
     if (state.mode === 'replay') moveTo(replay.scrubbedToTime(state, state.source, shownLog(), t));
+  });
+  // From live, a click on a chart replays the run from that t (hovering alone leaves live alone).
+  plots.onPick((t) => {
+    const source = sourceNow();
+    if (logOf(source).length) moveTo(replay.scrubbedToTime({ ...state, playing: false }, source, logOf(source), t));
   });
   show();
 }
@@ -141,6 +147,7 @@ function show() {
   const index = state.mode === 'live' ? Math.max(0, length - 1) : Math.min(state.index, Math.max(0, length - 1));
   const at = length ? { t: log.t[index], n: log.n[index] } : {};
   timeline.show({ ...state, ...at, index, length, name: saved?.name });
+  deps.fileShown(showingFile() ? saved.name : null);
 }
 
 /** What the timeline shows, for tests: the state and the shown run's length. */

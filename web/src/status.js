@@ -17,6 +17,8 @@ export function init(root) {
     connection: root.querySelector('#status-connection'),
     toasts: root.querySelector('#toasts'),
     thrust: root.querySelector('#thrust-warning'),
+    bar: root.querySelector('#statusbar'),
+    scope: root.querySelector('#status-scope'),
   };
 }
 
@@ -72,6 +74,20 @@ export function showPending(revision) {
 export function showSolving({ revision, iteration, cost }) {
   el.solver.textContent = `solving rev ${revision} · iteration ${iteration} · cost ${cost.toPrecision(4)}`;
   el.solver.dataset.status = 'solving';
+}
+
+/**
+ * While a saved run is replayed, the scene and the charts show the file, but the pills still
+ * describe the live session: they say so, and fade (`file`: the file's name, or null when the
+ * page shows the live run again).
+ */
+export function scopeToLive(file) {
+  if (el.scope.hidden === !file && (!file || el.scope.dataset.file === file)) return; // called on every frame
+  el.scope.dataset.file = file ?? '';
+  el.scope.hidden = !file;
+  el.scope.title = file ? `the scene and the charts show ${file}; these describe the live session` : '';
+  if (file) el.bar.dataset.replaying = 'file';
+  else delete el.bar.dataset.replaying;
 }
 
 export function setConnection(state) {
