@@ -130,7 +130,7 @@ void Session::replan_loop() {
       // A re-solve somebody asked for (a PATCH, MPC's full first solve after it) counts against the
       // one-solve-per-core cap like POST /api/runs; MPC's own short window re-plans do not.
       const auto superseded = [&] { return stop_requested_.load() || request_id_.load() != request; };
-      std::optional<SolveGate::Wait> slot;
+      std::optional<SolveGate::Slot> slot;
       if (settings_.gate && !continuous) slot.emplace(*settings_.gate, superseded);
       gated_out = slot && !slot->ok();  // counted as superseded below
       if (!gated_out) {

@@ -25,31 +25,17 @@ class SolveGate {
 
   explicit SolveGate(int limit) : limit_(limit < 1 ? 1 : limit) {}
 
-  // An interactive slot, held while alive; check ok() before working.
+  // A slot, held while alive; check ok() before working. Interactive: taken at once or refused.
+  // Background (given stop): waits for one until stop() turns true (then ok() is false).
   class Slot {
    public:
     explicit Slot(SolveGate& gate) : gate_(gate), ok_(gate.enter_interactive()) {}
+    Slot(SolveGate& gate, const std::function<bool()>& stop) : gate_(gate), ok_(gate.enter_background(stop)) {}
     ~Slot() {
       if (ok_) gate_.leave(false);
     }
     Slot(const Slot&) = delete;
     Slot& operator=(const Slot&) = delete;
-    bool ok() const { return ok_; }
-
-   private:
-    SolveGate& gate_;
-    bool ok_;
-  };
-
-  // A background solve's slot: waits for one until stop() turns true (then ok() is false).
-  class Wait {
-   public:
-    Wait(SolveGate& gate, const std::function<bool()>& stop) : gate_(gate), ok_(gate.enter_background(stop)) {}
-    ~Wait() {
-      if (ok_) gate_.leave(false);
-    }
-    Wait(const Wait&) = delete;
-    Wait& operator=(const Wait&) = delete;
     bool ok() const { return ok_; }
 
    private:

@@ -3,6 +3,7 @@
 // while waiting, it gives up.
 #include "session_test_util.hpp"
 
+#include <memory>
 #include <optional>
 #include <thread>
 
@@ -33,12 +34,23 @@ server::SpecMerge with_q0(double q0) {
   };
 }
 
-TEST(SessionGate, APatchReSolveWaitsWhileEverySlotIsHeldAndFliesOnceOneFrees) {
-  SolveGate gate(1);
-  server::SessionSettings settings;
-  settings.gate = &gate;
-  auto session = start_session(*scenario_spec("hover"), settings);
-  std::optional<SolveGate::Slot> held(std::in_place, gate);
+// A hover session on a gate of one slot, which the test holds from the start.
+class SessionGate : public ::testing::Test {
+ protected:
+  SessionGate() : session(start_session(*scenario_spec("hover"), gated())), held(std::in_place, gate) {}
+
+  server::SessionSettings gated() {
+    server::SessionSettings settings;
+    settings.gate = &gate;
+    return settings;
+  }
+
+  SolveGate gate{1};
+  std::unique_ptr<server::Session> session;
+  std::optional<SolveGate::Slot> held;
+};
+
+TEST_F(SessionGate, APatchReSolveWaitsWhileEverySlotIsHeldAndFliesOnceOneFrees) {
   ASSERT_TRUE(held->ok());
 
   ASSERT_EQ(session->edit(with_q0(400.0), std::nullopt), EditStatus::applied);
@@ -56,12 +68,7 @@ TEST(SessionGate, APatchReSolveWaitsWhileEverySlotIsHeldAndFliesOnceOneFrees) {
   EXPECT_TRUE(eventually([&] { return gate.running() == 0; })) << "the re-solve gave its slot back";
 }
 
-TEST(SessionGate, AReSolveSupersededWhileWaitingGivesUpAndOnlyTheNewestFlies) {
-  SolveGate gate(1);
-  server::SessionSettings settings;
-  settings.gate = &gate;
-  auto session = start_session(*scenario_spec("hover"), settings);
-  std::optional<SolveGate::Slot> held(std::in_place, gate);
+TEST_F(SessionGate, AReSolveSupersededWhileWaitingGivesUpAndOnlyTheNewestFlies) {
 
   ASSERT_EQ(session->edit(with_q0(400.0), std::nullopt), EditStatus::applied);
   ASSERT_TRUE(eventually([&] { return session->view().solves.started == 1; }));
@@ -78,12 +85,7 @@ TEST(SessionGate, AReSolveSupersededWhileWaitingGivesUpAndOnlyTheNewestFlies) {
   EXPECT_EQ(session->view().solves.completed, 1u) << "the superseded solve never ran";
 }
 
-TEST(SessionGate, ASessionStoppedWhileItsReSolveWaitsStopsWithoutTheSlot) {
-  SolveGate gate(1);
-  server::SessionSettings settings;
-  settings.gate = &gate;
-  auto session = start_session(*scenario_spec("hover"), settings);
-  SolveGate::Slot held(gate);
+TEST_F(SessionGate, ASessionStoppedWhileItsReSolveWaitsStopsWithoutTheSlot) {
   ASSERT_EQ(session->edit(with_q0(400.0), std::nullopt), EditStatus::applied);
   ASSERT_TRUE(eventually([&] { return session->view().solves.started == 1; }));
   session->stop();  // would hang here if the wait ignored stop
