@@ -3,10 +3,34 @@
 # headless Chromium against the real server.
 #   scripts/test.sh                              everything (what CI runs)
 #   scripts/test.sh --sanitize address,undefined  the C++ suites under ASan + UBSan (build-asan/)
-#   scripts/test.sh --sanitize thread             the session and API suites under TSan (build-tsan/)
-#   scripts/test.sh --sanitize thread session     the session suite alone under TSan (what CI runs)
+#   scripts/test.sh --sanitize thread             the session and API suites under TSan (build-tsan/; what CI runs)
+#   scripts/test.sh --sanitize thread session|api  one of them
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+# Runs `copies` of a gtest binary at once, each with its own log: `repeat` copies run the whole
+# suite (with the extra flags), `shard` copies split it (GTEST_TOTAL_SHARDS). Fails if any copy
+# does, showing that copy's log; else prints each copy's summary line.
+parallel_suite() {
+  local binary="$1" copies="$2" mode="$3" pids=() failed=0 k
+  shift 3
+  for ((k = 0; k < copies; k++)); do
+    if [ "$mode" = shard ]; then
+      GTEST_TOTAL_SHARDS=$copies GTEST_SHARD_INDEX=$k "$binary" --gtest_brief=1 "$@" >"$binary.$k.log" 2>&1 &
+    else
+      "$binary" --gtest_brief=1 "$@" >"$binary.$k.log" 2>&1 &
+    fi
+    pids+=($!)
+  done
+  for ((k = 0; k < copies; k++)); do
+    if wait "${pids[$k]}"; then
+      echo "$(basename "$binary") [$mode $k]: $(grep -c '^\[  PASSED  \]' "$binary.$k.log") passing runs, $(grep '^\[==========\]' "$binary.$k.log" | tail -1)"
+    else
+      failed=1; echo "$(basename "$binary") [$mode $k] FAILED:"; tail -60 "$binary.$k.log"
+    fi
+  done
+  return $failed
+}
 
 if [ "${1:-}" = "--sanitize" ]; then
   sanitizers="${2:?--sanitize needs address,undefined or thread}"
@@ -15,8 +39,10 @@ if [ "${1:-}" = "--sanitize" ]; then
   # 2 cores; the reports still name file and line.
   case "$sanitizers" in
     thread)  # TSan (gcc): the suites with threads (the session layer; sessions and the HTTP layer in the API suite).
-      dir=build-tsan; targets=(--target quadlab_session_tests)
-      [ "${3:-}" = session ] || targets+=(quadlab_api_tests)
+      dir=build-tsan; suites="${3:-session api}"; targets=(--target)
+      for suite in $suites; do
+        case "$suite" in session|api) targets+=("quadlab_${suite}_tests");; *) echo "test.sh: no TSan suite '$suite' (session, api)" >&2; exit 2;; esac
+      done
       config=(-DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1");;
     *)  # ASan + UBSan (clang): every C++ suite, and the libFuzzer targets in the same build (scripts/fuzz.sh).
       dir=build-asan; targets=()
@@ -34,17 +60,25 @@ if [ "${1:-}" = "--sanitize" ]; then
   export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
   if [ "$sanitizers" = thread ]; then
-    "$dir"/tests/session/quadlab_session_tests --gtest_brief=1 --gtest_repeat=20
-    [ "${3:-}" = session ] || "$dir"/tests/api/quadlab_api_tests --gtest_brief=1
+    # Both suites mostly wait on their threads' clocks (the session suite: 4 s of CPU in 10 s), so
+    # copies run side by side: the session suite 20 times over as 5 × 4 repeats, the API suite in
+    # 2 gtest shards.
+    for suite in $suites; do
+      if [ "$suite" = session ]; then
+        parallel_suite "$dir/tests/session/quadlab_session_tests" 5 repeat --gtest_repeat=4
+      else
+        parallel_suite "$dir/tests/api/quadlab_api_tests" 2 shard
+      fi
+    done
   else
-    (cd "$dir" && ctest --output-on-failure -j2)
+    (cd "$dir" && ctest --output-on-failure -j3)
   fi
   exit 0
 fi
 
 scripts/setup.sh
 scripts/build.sh -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF
-(cd build && ctest --output-on-failure -j2)
+(cd build && ctest --output-on-failure -j3)
 python3 tests/proxy/test_nginx.py build/server/quadlab
 (cd web && npm run test:unit --silent)
 (cd web && QUADLAB_BIN="$PWD/../build/server/quadlab" npm run test:e2e --silent)
