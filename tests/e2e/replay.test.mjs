@@ -85,7 +85,7 @@ describe('replay', { concurrency: false }, () => {
       const rec = await recording(page);
       assertPose(pose, rec.z[n], rec.u[n], `step ${n}`);
       assert.equal(pose.trailPoints, 151, 'the trail ends at the shown step');
-      assert.equal((await debug(page, () => window.__quadlab.sceneStats())).planVisible, false, 'no live plan over a replay');
+      assert.equal((await replayState(page)).plan?.revision, 0, 'the plan in force at step 150 is drawn');
       // A real drag to the slider's left end: step 0, the initial state.
       const box = await slider.boundingBox();
       await page.mouse.move(box.x + box.width / 2, box.y + box.height / 2);
@@ -135,6 +135,43 @@ describe('replay', { concurrency: false }, () => {
       const after = await debug(page, () => window.__quadlab.chartCursors().attitude);
       await page.waitForFunction((ts) => window.__quadlab.chartCursors().attitude?.t === ts, shown);
       assert.ok(after, 'the other charts follow the hover');
+    });
+  });
+
+  test('a replay of the live run draws the plan in force at the shown step, and live draws the newest again', async () => {
+    await withPage('#scenario=circle', async (page) => {
+      await waitForSteps(page, 100);
+      const first = await debug(page, () => window.__quadlab.app.plan);
+      assert.equal(first.revision, 0);
+      // A weight edit: revision 1 flies from the step the server was at.
+      const id = await debug(page, () => window.__quadlab.sessionId);
+      const res = await fetch(`${env.server.url}/api/sessions/${id}`, {
+        method: 'PATCH', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify({ spec: { controller: { R: [5, 5] } } }),
+      });
+      assert.equal(res.status, 200);
+      await page.waitForFunction(() => window.__quadlab.app.plan?.revision === 1, null, { timeout: 10_000 });
+      const second = await debug(page, () => window.__quadlab.app.plan);
+      assert.ok(second.start_step > 50, `revision 1 starts at step ${second.start_step}`);
+      await page.waitForFunction((n) => window.__quadlab.log.n.at(-1) > n + 60, second.start_step);
+      await clickButton(page, 'pause');
+      const drawnAt = async (n) => {
+        const index = await debug(page, (k) => window.__quadlab.log.n.indexOf(k), n);
+        assert.ok(index >= 0, `step ${n} is in the log`);
+        await scrubber(page).fill(String(index));
+        return debug(page, () => ({ plan: window.__quadlab.replay().plan, shown: window.__quadlab.planShown() }));
+      };
+      const near = (a, b) => Math.abs(a - b) < 1e-5; // float32 in the GPU buffer
+      const before = await drawnAt(second.start_step - 30);
+      assert.deepEqual(before.plan, { revision: 0, from: first.start_step });
+      assert.ok(before.shown.visible && near(before.shown.first[0], first.z[0][0]) && near(before.shown.first[1], first.z[0][2]),
+        `revision 0's path: ${before.shown.first} vs (${first.z[0][0]}, ${first.z[0][2]})`);
+      const after = await drawnAt(second.start_step + 30);
+      assert.deepEqual(after.plan, { revision: 1, from: second.start_step });
+      assert.ok(near(after.shown.first[0], second.z[0][0]) && near(after.shown.first[1], second.z[0][2]),
+        `revision 1's path: ${after.shown.first} vs (${second.z[0][0]}, ${second.z[0][2]})`);
+      await page.getByRole('button', { name: 'Back to live' }).click();
+      const live = await debug(page, () => ({ shown: window.__quadlab.planShown(), plan: window.__quadlab.app.plan }));
+      assert.ok(live.shown.visible && near(live.shown.first[0], live.plan.z[0][0]), 'live: the newest plan');
     });
   });
 

@@ -64,3 +64,16 @@ test('a run that starts over by itself (on_end: loop) counts as an unasked resta
   assert.deepEqual(log.n, range(0, 3));
   assert.equal(log.unaskedRestarts, 1, 'the reset we asked for is no loop');
 });
+
+test('the epoch moves on when the run starts over (clear, reset, loop), not for new or replayed steps', () => {
+  const log = new RunLog();
+  const e0 = log.epoch;
+  log.add(frame(range(0, 5)));
+  log.expectReplay();
+  log.add(frame(range(3, 8))); // a reconnect: 3 and 4 are held and skipped
+  assert.equal(log.epoch, e0, 'no restart: the plans of this run still hold');
+  log.add(frame(range(0, 2))); // step 0 again: a loop
+  assert.equal(log.epoch, e0 + 1);
+  log.clear();
+  assert.equal(log.epoch, e0 + 2);
+});

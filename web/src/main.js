@@ -28,9 +28,20 @@ import { keyCommand, replayKey } from './keys.js';
 import * as replayView from './replay_view.js';
 import * as lqrInfo from './lqr_info.js';
 import * as pinView from './pin_view.js';
+import { PlanHistory } from './plan_history.js';
 
 const log = new RunLog();
+const plans = new PlanHistory(); // the live run's plans, for its replay
+let plansEpoch = log.epoch;
+let livePath = null; // the newest plan's path (rows of the state): the live view draws it
 let app = createApp();
+
+// The run started over (the log's epoch moved on): the newest plan flies from step 0.
+function followEpoch() {
+  if (log.epoch === plansEpoch) return;
+  plansEpoch = log.epoch;
+  plans.restart();
+}
 
 const session = new Session({
   view: (view) => {
@@ -102,6 +113,7 @@ function showLive(afterFile) {
   const last = log.last;
   if (last) scene.showVehicle(last.z, last.u, last.zDes);
   scene.showTrail(log);
+  if (livePath) scene.showPlanPath(livePath);
 }
 
 // The circle loops (on_end: loop): t starts again at 0 and the trail and charts restart, so say so.
@@ -110,6 +122,7 @@ function onFrame(frame) {
   app = withMetrics(app, { frameEvents: app.metrics.frameEvents + 1 });
   const restarts = log.unaskedRestarts;
   log.add(frame);
+  followEpoch();
   if (log.unaskedRestarts > restarts) announceRestart();
   const last = log.last;
   if (!last) return;
@@ -153,7 +166,11 @@ function onPlan(plan) {
   const previous = app.plan;
   const { app: next, warning } = planArrived(app, plan);
   app = next;
-  if (plan.z?.length) scene.showPlan(plan);
+  followEpoch();
+  plans.add(plan);
+  // While replaying, the scene shows the plan in force at the replayed step (replay_view.js).
+  if (plan.z?.length) livePath = plan.z;
+  if (plan.z?.length && !replayView.replaying()) scene.showPlan(plan);
   fitIfOutside(plan, previous);
   status.showSolver(plan);
   if (warning) status.toast('warn', warning);
@@ -193,6 +210,8 @@ async function start(scenario, overrides, speed) {
   lap = 1;
   status.showThrustWarning(null);
   log.clear();
+  plans.clear();
+  livePath = null;
   redrawRun();
   let view;
   try {
@@ -295,7 +314,7 @@ async function main() {
   window.addEventListener('pointerup', () => (pointerHeld = false));
   replayView.init(document, {
     liveLog: log, liveSpec: () => app.spec, refresh: refreshPlots, showLive, toast: status.toast,
-    fileShown: status.scopeToLive,
+    fileShown: status.scopeToLive, planAt: (n) => plans.at(n),
   });
   gui.init(document.querySelector('#controls'), {
     scenario: (name) => start(name, {}, app.speed),
@@ -357,7 +376,7 @@ window.__quadlab = {
   get app() { return app; },
   get sessionId() { return session.id; },
   log, params: gui.params, pins: pinView.debug, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats,
-  vehiclePose: scene.vehiclePose, viewBox: scene.viewBox, chartZoom: plots.zoomed, replay: replayView.debug, lqrInfo: lqrInfo.debug,
+  vehiclePose: scene.vehiclePose, planShown: scene.planShown, viewBox: scene.viewBox, chartZoom: plots.zoomed, replay: replayView.debug, lqrInfo: lqrInfo.debug,
   chartCursors: plots.cursors, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
 };
 

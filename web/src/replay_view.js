@@ -12,11 +12,13 @@ let state = replay.following();
 let saved = null; // {log, spec, name}: the saved run opened last
 let deps = {};
 let loops = 0; // the newest playback loop's number: an older loop stops
+let shownPlan = null; // the plan drawn at the replayed step ({revision, from}), or null
 
 /**
  * root: the document. d: {liveLog (RunLog), liveSpec() (the session's spec), refresh() (redraw
  * the charts), showLive() (draw the live vehicle, trail and reference again), toast(kind, text),
- * fileShown(name) (a saved run is on screen; null: no longer)}.
+ * fileShown(name) (a saved run is on screen; null: no longer), planAt(n) (the live run's plan in
+ * force at step n: {revision, z}, or null)}.
  */
 export function init(root, d) {
   deps = d;
@@ -62,7 +64,6 @@ function moveTo(next) {
   state = next;
   if (entering) {
     deps.refresh(); // whole-run charts of the replayed run
-    scene.setPlanVisible(false);
   }
   draw();
   show();
@@ -107,8 +108,7 @@ function backToLive() {
   const fromFile = state.source === 'file';
   state = replay.following(state.speed);
   plots.setCursorTime(null);
-  scene.setPlanVisible(true);
-  deps.showLive(fromFile);
+  deps.showLive(fromFile); // the live plan's path again
   deps.refresh();
   show();
 }
@@ -138,6 +138,9 @@ function draw() {
   const column = (cols) => cols.map((c) => c[i]);
   scene.showVehicle(column(log.z), column(log.u), column(log.zDes));
   scene.showTrail(log, i + 1);
+  // The live run's plan in force at that step; a saved run holds no plans.
+  shownPlan = state.source === 'live' ? deps.planAt(log.n[i]) : null;
+  scene.showPlanPath(shownPlan?.z ?? null);
   plots.setCursorTime(log.t[i]);
 }
 
@@ -151,4 +154,7 @@ function show() {
 }
 
 /** What the timeline shows, for tests: the state and the shown run's length. */
-export const debug = () => ({ ...state, length: shownLog().length, file: saved?.name ?? null });
+export const debug = () => ({
+  ...state, length: shownLog().length, file: saved?.name ?? null,
+  plan: state.mode === 'replay' && shownPlan ? { revision: shownPlan.revision, from: shownPlan.from } : null,
+});

@@ -174,11 +174,23 @@ export function showPlan(plan) {
   dirty = true;
 }
 
-/** Shows or hides the plan's path: a replay hides it (plans are not recorded, the live one is not the replayed run's). */
+/** Shows or hides the plan's path (a saved run's replay has no plans). */
 export function setPlanVisible(on) {
   planPath.line.visible = on;
   dirty = true;
 }
+
+/** A replay's plan: the path of `z` (rows of the state), or none for null; not a new live plan. */
+export function showPlanPath(z) {
+  if (z) planPath.set(z);
+  setPlanVisible(Boolean(z));
+}
+
+/** The plan path's first point ([x, y]) and its length, for tests. */
+export const planShown = () => {
+  const a = planPath.line.geometry.attributes.position.array;
+  return { visible: planPath.line.visible, points: planPath.length, first: planPath.length ? [a[0], a[1]] : null };
+};
 
 function makeTrail() {
   const geometry = new THREE.BufferGeometry();

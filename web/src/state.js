@@ -35,6 +35,7 @@ export class RunLog {
     this.duplicates = 0; // steps received twice (reconnects) and ignored
     this.unaskedRestarts = 0; // the run started over without our reset (a loop)
     this.version = (this.version ?? 0) + 1; // bumps on every change, so views redraw lazily
+    this.epoch = (this.epoch ?? 0) + 1; // bumps whenever the run starts over (cleared, reset, loop)
   }
 
   get length() {
@@ -77,6 +78,7 @@ export class RunLog {
           continue;
         }
         this.truncate(i);
+        this.epoch++;
         if (!this.restartPending) this.unaskedRestarts++; // on_end: loop, or a reset from elsewhere
         this.restartPending = false;
       }
