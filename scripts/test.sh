@@ -60,12 +60,12 @@ if [ "${1:-}" = "--sanitize" ]; then
   export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
   export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
   if [ "$sanitizers" = thread ]; then
-    # Both suites mostly wait on their threads' clocks (the session suite: 4 s of CPU in 10 s), so
-    # copies run side by side: the session suite 20 times over as 5 × 4 repeats, the API suite in
-    # 2 gtest shards.
+    # The API suite mostly waits on its clocks, so it runs as 2 gtest shards side by side. The
+    # session suite runs 20 times in one process: 5 copies at once starved an MPC test's
+    # re-planner (12 windows in 20 steps, against the 15 it asks for; once in CI).
     for suite in $suites; do
       if [ "$suite" = session ]; then
-        parallel_suite "$dir/tests/session/quadlab_session_tests" 5 repeat --gtest_repeat=4
+        parallel_suite "$dir/tests/session/quadlab_session_tests" 1 repeat --gtest_repeat=20
       else
         parallel_suite "$dir/tests/api/quadlab_api_tests" 2 shard
       fi
