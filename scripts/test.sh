@@ -61,11 +61,12 @@ if [ "${1:-}" = "--sanitize" ]; then
   export TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1"
   if [ "$sanitizers" = thread ]; then
     # The API suite mostly waits on its clocks, so it runs as 2 gtest shards side by side. The
-    # session suite runs 20 times in one process: 5 copies at once starved an MPC test's
-    # re-planner (12 windows in 20 steps, against the 15 it asks for; once in CI).
+    # session suite runs 20 times as 2 copies of 10 repeats, one per core (a run is 10 s of wall
+    # time for 4 s of CPU): 5 copies at once starved an MPC test's re-planner (12 windows in 20
+    # steps, against the 15 it asks for; once in CI).
     for suite in $suites; do
       if [ "$suite" = session ]; then
-        parallel_suite "$dir/tests/session/quadlab_session_tests" 1 repeat --gtest_repeat=20
+        parallel_suite "$dir/tests/session/quadlab_session_tests" 2 repeat --gtest_repeat=10
       else
         parallel_suite "$dir/tests/api/quadlab_api_tests" 2 shard
       fi

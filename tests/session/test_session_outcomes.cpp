@@ -59,7 +59,7 @@ TEST(SessionOutcomes, AMergeThatThrowsLeavesTheSessionAsItWas) {
 
 TEST(SessionOutcomes, AStreamOpenedAfterTheVehicleLeftTheSaneRangeStillLearnsWhy) {
   auto session = start_session(*scenario_spec("hover"));
-  StreamCursor first = pause_and_follow(*session);
+  [[maybe_unused]] StreamCursor first = pause_and_follow(*session);  // paused, with a stream open from the start
   send(*session, SessionAction::push, server::Vec3(2 * kStateLimit, 0, 0));  // no codec here to refuse it
   send(*session, SessionAction::step);
   const auto view = session->view();

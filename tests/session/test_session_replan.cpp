@@ -93,7 +93,9 @@ TEST(SessionReplan, TheFlipSurvivesAThrustLimitEditAtEveryStepFrom300To400) {
     }
     // Sanitizer builds solve many times slower than the flight runs (a limited re-solve took over
     // 1 s under ASan in CI): there only the honesty of the status is checked, not the flying.
-    if (!kInstrumented) EXPECT_TRUE(in_box) << "edit at " << f.edit_step;
+    if (!kInstrumented) {
+      EXPECT_TRUE(in_box) << "edit at " << f.edit_step;
+    }
     const Vec6 end = got.steps.back().z;
     const double miss = std::hypot(end[kX] - 3.0, end[kY]);
     const bool good = worst <= 10.0 && miss <= 0.5;
@@ -105,9 +107,10 @@ TEST(SessionReplan, TheFlipSurvivesAThrustLimitEditAtEveryStepFrom300To400) {
   }
   // Most edits fly: before delay-aware re-plans, 7 of these 21 ended 6–205 m away; without the
   // prediction 15 fly. Now 20 or 21 do on an idle machine (a busy one adds latency).
-  if (!kInstrumented)
+  if (!kInstrumented) {
     EXPECT_GE(flown, static_cast<int>(0.8 * static_cast<double>(flights.size())))
         << flown << " of " << flights.size() << " edits flew to (3, 0)";
+  }
 }
 
 // LQR about hover cannot fly the flip's reference (it heads off to x ≈ −40 m); the status must
@@ -146,7 +149,7 @@ TEST(SessionReplan, PastTheHorizonTheSessionIsHoldingAndAPushTakesItOffPlan) {
   Spec spec = *scenario_spec("hover");
   spec.horizon = 20;
   auto session = start_session(spec);
-  StreamCursor cursor = pause_and_follow(*session);
+  [[maybe_unused]] StreamCursor cursor = pause_and_follow(*session);  // paused, with a stream open
   send(*session, SessionAction::reset);
   step_to(*session, 25);
   EXPECT_EQ(session->view().status.state, SessionState::paused);
