@@ -12,8 +12,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(QUADLAB_BUILD_SERVER "Build the quadlab server and CLI" ON)
 option(QUADLAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(QUADLAB_BUILD_BENCH "Build the Google Benchmark suites" ON)
-# Off by default: it measured no faster here and makes Eigen-heavy files compile ~1.8× slower.
-option(QUADLAB_NATIVE "Tune for this CPU (-march=native)" OFF)
+# The instruction set. "auto" (the default) builds for x86-64-v3 (AVX2, FMA: 8–12 % faster
+# solves, README "Performance") when the building machine runs it, else for any x86-64
+# ("baseline"). A v3 binary does not start on an older CPU: build for baseline to copy it to
+# other machines, such as the nodes of a mixed Slurm cluster. "native" tunes for this CPU.
+set(QUADLAB_ARCH auto CACHE STRING "Instruction set: auto, baseline, x86-64-v3 or native")
+set_property(CACHE QUADLAB_ARCH PROPERTY STRINGS auto baseline x86-64-v3 native)
 
 # Unity builds: each target compiles its sources in batches of 8 in one translation unit. The
 # header-first library (~25 s of -O2 a file that flies a plan) is then compiled once a batch, not
@@ -34,8 +38,24 @@ if(QUADLAB_SANITIZE)
   add_compile_options(-fsanitize=${QUADLAB_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all -g1)
   add_link_options(-fsanitize=${QUADLAB_SANITIZE})
 endif()
-if(QUADLAB_NATIVE)
-  add_compile_options(-march=native)
+
+set(QUADLAB_MARCH "")
+if(QUADLAB_ARCH STREQUAL "auto")
+  # glibc's loader lists the x86-64 levels this CPU supports (as of glibc 2.33).
+  execute_process(COMMAND /lib64/ld-linux-x86-64.so.2 --help OUTPUT_VARIABLE levels ERROR_QUIET RESULT_VARIABLE rc)
+  if(rc EQUAL 0 AND levels MATCHES "x86-64-v3 \\(supported" AND NOT CMAKE_CROSSCOMPILING)
+    set(QUADLAB_MARCH x86-64-v3)
+  endif()
+elseif(QUADLAB_ARCH MATCHES "^(x86-64-v3|native)$")
+  set(QUADLAB_MARCH ${QUADLAB_ARCH})
+elseif(NOT QUADLAB_ARCH STREQUAL "baseline")
+  message(FATAL_ERROR "QUADLAB_ARCH is '${QUADLAB_ARCH}': use auto, baseline, x86-64-v3 or native")
+endif()
+if(QUADLAB_MARCH)
+  add_compile_options(-march=${QUADLAB_MARCH})
+  message(STATUS "quadlab: QUADLAB_ARCH=${QUADLAB_ARCH}: -march=${QUADLAB_MARCH}")
+else()
+  message(STATUS "quadlab: QUADLAB_ARCH=${QUADLAB_ARCH}: the compiler's baseline (any x86-64)")
 endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

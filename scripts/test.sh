@@ -53,7 +53,8 @@ if [ "${1:-}" = "--sanitize" ]; then
     is_clang=$(grep -c '^CMAKE_CXX_COMPILER:.*clang' "$dir/CMakeCache.txt" || true)
     if [ "$is_clang" != "$([ "$dir" = build-asan ] && echo 1 || echo 0)" ]; then rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"; fi
   fi
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${config[@]}" \
+  # The instrumented builds are of the portable instruction set (they check the code, not the ISA).
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${config[@]}" -DQUADLAB_ARCH=baseline \
         -DQUADLAB_SANITIZE="$sanitizers" -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF >/dev/null
   cmake --build "$dir" -j"$(nproc)" "${targets[@]}"
   # halt_on_error: a report fails the test that caused it.
