@@ -2,7 +2,7 @@
 # The benchmarks (Google Benchmark), with medians over repetitions.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DQUADLAB_BUILD_BENCH=ON >/dev/null
+scripts/configure.sh build -DCMAKE_BUILD_TYPE=Release -DQUADLAB_BUILD_BENCH=ON
 cmake --build build -j"$(nproc)" --target quadlab_bench
 # The machine is shared: print its load before and after, and read CPU time when it is high.
 echo "load average before: $(cut -d' ' -f1-3 /proc/loadavg)"

@@ -2,6 +2,6 @@
 # Builds the C++ (Release, into build/) and the web app (into web/dist).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+scripts/configure.sh build -DCMAKE_BUILD_TYPE=Release "$@"
 cmake --build build -j"$(nproc)"
 (cd web && npm run build --silent)

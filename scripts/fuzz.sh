@@ -18,9 +18,9 @@ scripts/setup.sh --no-web
 if [ -f "$dir/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang' "$dir/CMakeCache.txt"; then
   rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"  # configured with gcc before: start over with clang
 fi
-cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
+scripts/configure.sh "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DQUADLAB_FUZZ=ON \
-      -DQUADLAB_SANITIZE=address,undefined -DQUADLAB_ARCH=baseline -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF >/dev/null
+      -DQUADLAB_SANITIZE=address,undefined -DQUADLAB_ARCH=baseline -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF
 cmake --build "$dir" -j"$(nproc)" $(printf -- '--target fuzz_%s ' "${targets[@]}")
 
 export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1

@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(build-essential cmake pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev
+packages=(build-essential cmake ninja-build pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev
           libcpp-httplib-dev libssl-dev zlib1g-dev libbrotli-dev libgtest-dev libgmock-dev
           libbenchmark-dev chromium
           clang-14 libclang-rt-14-dev  # the ASan/UBSan build and the libFuzzer targets (scripts/fuzz.sh)

@@ -54,8 +54,8 @@ if [ "${1:-}" = "--sanitize" ]; then
     if [ "$is_clang" != "$([ "$dir" = build-asan ] && echo 1 || echo 0)" ]; then rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"; fi
   fi
   # The instrumented builds are of the portable instruction set (they check the code, not the ISA).
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${config[@]}" -DQUADLAB_ARCH=baseline \
-        -DQUADLAB_SANITIZE="$sanitizers" -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF >/dev/null
+  scripts/configure.sh "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${config[@]}" -DQUADLAB_ARCH=baseline \
+        -DQUADLAB_SANITIZE="$sanitizers" -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF
   cmake --build "$dir" -j"$(nproc)" "${targets[@]}"
   # halt_on_error: a report fails the test that caused it.
   export ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
