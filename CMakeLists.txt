@@ -12,7 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(QUADLAB_BUILD_SERVER "Build the quadlab server and CLI" ON)
 option(QUADLAB_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(QUADLAB_BUILD_BENCH "Build the Google Benchmark suites" ON)
-# The instruction set. "auto" (the default) builds for x86-64-v3 (AVX2, FMA: 8–12 % faster
+# The instruction set. "auto" (the default) builds for x86-64-v3 (AVX2, FMA: 5–11 % faster
 # solves, README "Performance") when the building machine runs it, else for any x86-64
 # ("baseline"). A v3 binary does not start on an older CPU: build for baseline to copy it to
 # other machines, such as the nodes of a mixed Slurm cluster. "native" tunes for this CPU.
