@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 
 #include "quadlab/lqr.hpp"
 #include "quadlab/plan.hpp"
@@ -56,6 +57,41 @@ TEST(Lqr, AgreesWithThePlainRiccatiRecursion) {
   }
   const LqrSolution s = solve_dare(J.A, J.B, Q, R);
   EXPECT_LT((s.P - P).cwiseAbs().maxCoeff(), 1e-6 * P.cwiseAbs().maxCoeff());
+}
+
+// The doubling's elimination against Eigen's full-pivot LU, on a W whose first pivot is zero (so
+// rows must swap), with both 6×6 right-hand sides: it solves W X = R given Wᵀ and T = [R1ᵀ; R2ᵀ].
+TEST(Lqr, TheDoublingsEliminationSolvesLikeFullPivotLu) {
+  std::srand(7);
+  Mat6 W = Mat6::Random();
+  W(0, 0) = 0.0;
+  const Mat6 R1 = Mat6::Random(), R2 = Mat6::Random();
+  Mat12x6 T;
+  T.topRows<6>() = R1.transpose();
+  T.bottomRows<6>() = R2.transpose();
+  ASSERT_TRUE(solve6_transposed(W.transpose(), T));
+  const Eigen::FullPivLU<Mat6> lu(W);
+  EXPECT_LT((T.topRows<6>().transpose() - lu.solve(R1)).cwiseAbs().maxCoeff(), 1e-10);
+  EXPECT_LT((T.bottomRows<6>().transpose() - lu.solve(R2)).cwiseAbs().maxCoeff(), 1e-10);
+  Mat6 singular = W;
+  singular.row(3).setZero();
+  EXPECT_FALSE(solve6_transposed(singular.transpose(), T));
+}
+
+// A dense system with coupled weights (every entry of A, B, Q, R non-zero): the residual vanishes
+// and the loop is stable.
+TEST(Lqr, DenseCoupledSystemSolvesItsDare) {
+  std::srand(11);
+  const Mat6 A = Mat6::Identity() + 0.05 * Mat6::Random();
+  const Mat62 B = Mat62::Random();
+  const Mat6 F = Mat6::Random();
+  const Mat6 Q = F * F.transpose() + Mat6::Identity();
+  const Mat2 R = (Mat2() << 2.0, 0.5, 0.5, 1.0).finished();
+  const LqrSolution s = solve_dare(A, B, Q, R);
+  ASSERT_TRUE(s.converged);
+  EXPECT_LT(dare_residual(A, B, Q, R, s.P).cwiseAbs().maxCoeff(), 1e-9 * s.P.cwiseAbs().maxCoeff());
+  EXPECT_LT(s.spectral_radius, 1.0);
+  EXPECT_LT((s.K - lqr_gain(A, B, R, s.P)).cwiseAbs().maxCoeff(), 1e-12 * s.K.cwiseAbs().maxCoeff());
 }
 
 TEST(Lqr, UncontrollableUnstableModeDoesNotConverge) {

@@ -28,26 +28,36 @@ struct LqrSolution {
   double residual = 0.0;  // max-abs DARE residual at the returned P
 };
 
+// S⁻¹ X for a symmetric positive definite 2×2 S, in closed form. Eigen's LLT sends a 2×6 right-hand
+// side through its general blocked triangular solver, which cost more than the arithmetic.
+inline Mat26 solve2(const Mat2& S, const Mat26& X) {
+  Mat2 S_inv;
+  if (!spd_inverse(S, S_inv)) return S.llt().solve(X);  // not PD: LLT's answer, as before
+  return S_inv * X;
+}
+
 // DARE residual  Q + AᵀPA − AᵀPB (BᵀPB + R)⁻¹ BᵀPA − P  (zero at the solution).
 inline Mat6 dare_residual(const Mat6& A, const Mat62& B, const Mat6& Q, const Mat2& R, const Mat6& P) {
   const Mat26 BtPA = B.transpose() * P * A;
   const Mat2 S = R + B.transpose() * P * B;
-  return Q + A.transpose() * P * A - BtPA.transpose() * S.llt().solve(BtPA) - P;
+  return Q + A.transpose() * P * A - BtPA.transpose() * solve2(S, BtPA) - P;
 }
 
 // The gain for a given P.
 inline Mat26 lqr_gain(const Mat6& A, const Mat62& B, const Mat2& R, const Mat6& P) {
   const Mat2 S = R + B.transpose() * P * B;
-  return -S.llt().solve(B.transpose() * P * A);
+  return -solve2(S, B.transpose() * P * A);
 }
 
-// Solves W X = [R1 R2] for two 6×6 right-hand sides by Gaussian elimination with partial pivoting,
-// in fixed-size loops. Eigen's PartialPivLU::solve sends a 6×6 right-hand side through its general
-// blocked triangular solver and packing kernels, which took most of the DARE's time. The
-// elimination runs on the transposes, so that its row operations touch contiguous columns (the
-// same arithmetic, element by element).
-inline bool solve6_two(const Mat6& W, Mat6& R1, Mat6& R2) {
-  Mat6 Wt = W.transpose(), T1 = R1.transpose(), T2 = R2.transpose();
+using Mat12x6 = Eigen::Matrix<double, 12, 6>;
+
+// Solves Wᵀ Xᵀ = Tᵀ in place (so X = W⁻¹ [R1 R2] for T = [R1ᵀ; R2ᵀ]), given Wt = Wᵀ, by Gaussian
+// elimination with partial pivoting in fixed-size loops. On the transposes every row operation
+// runs on contiguous columns, twelve entries of T at once (three 4-wide multiply-adds on
+// x86-64-v3). Eigen's PartialPivLU::solve sends 6×6 right-hand sides through its general blocked
+// triangular solver and packing kernels, which took most of the DARE's time.
+inline bool solve6_transposed(Mat6 Wt, Mat12x6& T) {
+  double inv[6];
   for (int c = 0; c < 6; ++c) {
     int piv = c;
     for (int r = c + 1; r < 6; ++r)
@@ -55,29 +65,19 @@ inline bool solve6_two(const Mat6& W, Mat6& R1, Mat6& R2) {
     if (!(Wt(c, piv) != 0.0)) return false;
     if (piv != c) {
       Wt.col(c).swap(Wt.col(piv));
-      T1.col(c).swap(T1.col(piv));
-      T2.col(c).swap(T2.col(piv));
+      T.col(c).swap(T.col(piv));
     }
-    const double inv = 1.0 / Wt(c, c);
+    inv[c] = 1.0 / Wt(c, c);  // the pivot is final here: back substitution reuses it
     for (int r = c + 1; r < 6; ++r) {
-      const double f = Wt(c, r) * inv;
-      if (f == 0.0) continue;
-      for (int j = c + 1; j < 6; ++j) Wt(j, r) -= f * Wt(j, c);
-      T1.col(r) -= f * T1.col(c);
-      T2.col(r) -= f * T2.col(c);
+      const double f = Wt(c, r) * inv[c];
+      Wt.col(r) -= f * Wt.col(c);  // entries above c are L's, never read again: whole columns vectorise
+      T.col(r) -= f * T.col(c);
     }
   }
   for (int c = 5; c >= 0; --c) {
-    const double inv = 1.0 / Wt(c, c);
-    T1.col(c) *= inv;
-    T2.col(c) *= inv;
-    for (int r = 0; r < c; ++r) {
-      T1.col(r) -= Wt(c, r) * T1.col(c);
-      T2.col(r) -= Wt(c, r) * T2.col(c);
-    }
+    T.col(c) *= inv[c];
+    for (int r = 0; r < c; ++r) T.col(r) -= Wt(c, r) * T.col(c);
   }
-  R1 = T1.transpose();
-  R2 = T2.transpose();
   return true;
 }
 
@@ -87,21 +87,32 @@ inline bool solve6_two(const Mat6& W, Mat6& R1, Mat6& R2) {
 inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, const Mat2& R,
                               const LqrSettings& settings = {}) {
   LqrSolution s;
+  // G and H stay exactly symmetric, so Wᵀ = (I + G H)ᵀ = I + H G and Gᵀ = G: the solve works on
+  // transposes without transposing anything but A_k.
   Mat6 Ak = A;
-  Mat6 G = B * R.llt().solve(B.transpose());
-  Mat6 H = Q;
-  const Mat6 I = Mat6::Identity();
+  Mat6 G = B * solve2(R, B.transpose());
+  G = 0.5 * (G + G.transpose()).eval();
+  Mat6 H = 0.5 * (Q + Q.transpose());
+  Mat12x6 T;
   for (s.iterations = 1; s.iterations <= settings.max_iterations; ++s.iterations) {
-    Mat6 WA = Ak;  // becomes (I + G H)⁻¹ A_k
-    Mat6 WG = G;   // becomes (I + G H)⁻¹ G_k
-    if (!solve6_two((I + G * H).eval(), WA, WG)) {
+    T.topRows<6>() = Ak.transpose();
+    T.bottomRows<6>() = G;
+    Mat6 Wt = H * G;
+    Wt.diagonal().array() += 1.0;
+    if (!solve6_transposed(Wt, T)) {  // T becomes [WAᵀ; WGᵀ], W A = A_k and W G = G_k
       H.setConstant(NAN);  // singular: reported below as not converged
       break;
     }
-    const Mat6 H_next = H + Ak.transpose() * H * WA;
-    G = G + Ak * WG * Ak.transpose();
-    G = 0.5 * (G + G.transpose()).eval();
-    Ak = Ak * WA;
+    const auto WA = T.topRows<6>().transpose();
+    const auto WG = T.bottomRows<6>().transpose();
+    // [A_k; A_kᵀH] WA as one 12-row product: 12-row columns take 4-wide packets where 6-row ones
+    // take 2-wide (the same arithmetic, element by element).
+    Mat12x6 L;
+    L.topRows<6>() = Ak;
+    L.bottomRows<6>().noalias() = Ak.transpose() * H;
+    Mat12x6 LWA;
+    LWA.noalias() = L.lazyProduct(WA);  // beyond 20 rows + columns + depth Eigen would pack for GEMM
+    const Mat6 H_next = H + LWA.bottomRows<6>();
     const double change = (H_next - H).norm();
     H = 0.5 * (H_next + H_next.transpose());
     if (!H.allFinite()) break;
@@ -109,6 +120,10 @@ inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, cons
       s.converged = true;
       break;
     }
+    const Mat6 AkWG = Ak * WG;  // G and A_k only once H goes on
+    G = G + AkWG * Ak.transpose();
+    G = 0.5 * (G + G.transpose()).eval();
+    Ak = LWA.topRows<6>();
   }
   s.P = H;
   if (!s.P.allFinite()) {  // an unstabilisable pair: the doubling blew up
