@@ -200,17 +200,24 @@ class IlqrSolver {
 
   // u = u_n + α k_n + K_n (z − z_n), clamped to the box; returns the new cost, or +∞ once the
   // running cost reaches J_reject (the step would be refused anyway).
+  // The state and control of the step in hand are locals, stored to the trajectory but never read
+  // back from it: the compiler keeps them in registers along the serial chain.
   double forwardPass(double alpha, double J_reject) {
     if (!costs_nonnegative_) J_reject = INFINITY;
-    z_new_[0] = problem_->z0;
+    Vec6 z = problem_->z0;
+    z_new_[0] = z;
     double J = 0.0;
     for (int n = 0; n < N_; ++n) {
-      u_new_[n] = sol_.u[n] + alpha * sol_.k[n] + feedback(sol_.K[n], z_new_[n] - sol_.z[n]);
-      if (limited_) u_new_[n] = clamp(u_new_[n]);
-      J += advance(n, z_new_[n], u_new_[n], z_new_[n + 1], sc_new_[n]);
-      if (!sane(z_new_[n + 1]) || !(J < J_reject)) return INFINITY;
+      Vec2 u = sol_.u[n] + alpha * sol_.k[n] + feedback(sol_.K[n], z - sol_.z[n]);
+      if (limited_) u = clamp(u);
+      u_new_[n] = u;
+      Vec6 z_next;
+      J += advance(n, z, u, z_next, sc_new_[n]);
+      z_new_[n + 1] = z_next;
+      if (!sane(z_next) || !(J < J_reject)) return INFINITY;
+      z = z_next;
     }
-    J += problem_->terminal_cost(z_new_[N_]);
+    J += problem_->terminal_cost(z);
     return std::isfinite(J) ? J : INFINITY;
   }
 
