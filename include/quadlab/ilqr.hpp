@@ -199,9 +199,8 @@ class IlqrSolver {
   }
 
   // u = u_n + α k_n + K_n (z − z_n), clamped to the box; returns the new cost, or +∞ once the
-  // running cost reaches J_reject (the step would be refused anyway).
-  // The state and control of the step in hand are locals, stored to the trajectory but never read
-  // back from it: the compiler keeps them in registers along the serial chain.
+  // running cost reaches J_reject (the step would be refused anyway). The step's state and control
+  // are locals, stored to the trajectory but not read back, so they stay in registers on the chain.
   double forwardPass(double alpha, double J_reject) {
     if (!costs_nonnegative_) J_reject = INFINITY;
     Vec6 z = problem_->z0;

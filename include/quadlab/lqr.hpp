@@ -99,7 +99,7 @@ inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, cons
     T.bottomRows<6>() = G;
     Mat6 Wt = H * G;
     Wt.diagonal().array() += 1.0;
-    if (!solve6_transposed(Wt, T)) {  // T becomes [WAᵀ; WGᵀ], W A = A_k and W G = G_k
+    if (!solve6_transposed(Wt, T)) {  // T becomes [WAᵀ; WGᵀ]: WA = W⁻¹A_k, WG = W⁻¹G_k
       H.setConstant(NAN);  // singular: reported below as not converged
       break;
     }
