@@ -91,6 +91,24 @@ TEST(Model, HoverIsMgOverTwoAndAnEquilibrium) {
   EXPECT_LT(m.f(Vec6::Zero(), m.hover()).cwiseAbs().maxCoeff(), 1e-15);
 }
 
+// Exactly, for any mass and gravity: the vertical acceleration is (u1 + u2 − mg)/m, and hover
+// thrust 2 · (mg/2) is mg to the bit. Dividing first, (u1 + u2)/m − g, left up to an ulp of g
+// (m = 0.7 on the Moon: fl(fl(mg)/m) ≠ g), and a resting vehicle then drifted and iLQR iterated.
+TEST(Model, HoverIsAnExactEquilibriumForAnyMassAndGravity) {
+  for (const double mass : {0.1, 0.2, 0.6, 0.7, 0.8, 2.7})
+    for (const double gravity : {9.81, 9.80665, 3.71, 1.62}) {
+      ModelParams params;
+      params.mass = mass;
+      params.gravity = gravity;
+      for (const Integrator integrator : {Integrator::euler, Integrator::rk4}) {
+        params.integrator = integrator;
+        const PlanarQuadrotor m(params);
+        EXPECT_EQ(m.f(Vec6::Zero(), m.hover()), Vec6::Zero()) << "m " << mass << ", g " << gravity;
+        EXPECT_EQ(m.step(Vec6::Zero(), m.hover()), Vec6::Zero()) << "m " << mass << ", g " << gravity;
+      }
+    }
+}
+
 TEST(Model, RestsAtThetaZeroButNotAtHalfPi) {
   const PlanarQuadrotor m;
   const auto level = m.equilibrium(0.0);

@@ -61,7 +61,11 @@ inline SinCos sincos_theta(const Vec6& z) { return {std::sin(z[kTheta]), std::co
 
 class PlanarQuadrotor {
  public:
-  explicit PlanarQuadrotor(const ModelParams& params = {}) : p_(params) {}
+  explicit PlanarQuadrotor(const ModelParams& params = {})
+      : p_(params),
+        inv_mass_(1.0 / params.mass),
+        weight_(params.mass * params.gravity),
+        arm_over_inertia_(params.arm / params.inertia) {}
 
   const ModelParams& params() const { return p_; }
 
@@ -70,26 +74,26 @@ class PlanarQuadrotor {
     const double thrust = u[0] + u[1];
     const double s = std::sin(z[kTheta]), c = std::cos(z[kTheta]);
     Vec6 dz;
-    dz << z[kVx], -thrust * s / p_.mass, z[kVy], thrust * c / p_.mass - p_.gravity, z[kOmega],
-        p_.arm * (u[0] - u[1]) / p_.inertia;
+    dz << z[kVx], -thrust * (s * inv_mass_), z[kVy], (thrust * c - weight_) * inv_mass_, z[kOmega],
+        arm_over_inertia_ * (u[0] - u[1]);
     return dz;
   }
 
   // ∂f/∂z and ∂f/∂u of the continuous dynamics.
   void f_jacobians(const Vec6& z, const Vec2& u, Mat6& Fz, Mat62& Fu) const {
     const double thrust = u[0] + u[1];
-    const double s = std::sin(z[kTheta]), c = std::cos(z[kTheta]);
+    const double s_m = std::sin(z[kTheta]) * inv_mass_, c_m = std::cos(z[kTheta]) * inv_mass_;
     Fz.setZero();
     Fz(kX, kVx) = 1.0;
-    Fz(kVx, kTheta) = -thrust * c / p_.mass;
+    Fz(kVx, kTheta) = -thrust * c_m;
     Fz(kY, kVy) = 1.0;
-    Fz(kVy, kTheta) = -thrust * s / p_.mass;
+    Fz(kVy, kTheta) = -thrust * s_m;
     Fz(kTheta, kOmega) = 1.0;
     Fu.setZero();
-    Fu(kVx, 0) = Fu(kVx, 1) = -s / p_.mass;
-    Fu(kVy, 0) = Fu(kVy, 1) = c / p_.mass;
-    Fu(kOmega, 0) = p_.arm / p_.inertia;
-    Fu(kOmega, 1) = -p_.arm / p_.inertia;
+    Fu(kVx, 0) = Fu(kVx, 1) = -s_m;
+    Fu(kVy, 0) = Fu(kVy, 1) = c_m;
+    Fu(kOmega, 0) = arm_over_inertia_;
+    Fu(kOmega, 1) = -arm_over_inertia_;
   }
 
   // One discrete step z₊ = F(z, u) with the configured integrator.
@@ -118,14 +122,13 @@ class PlanarQuadrotor {
   Vec6 euler_step(const Vec6& z, const Vec2& u, SinCos sc) const {
     const double thrust = u[0] + u[1];
     Vec6 dz;
-    dz << z[kVx], -thrust * sc.s / p_.mass, z[kVy], thrust * sc.c / p_.mass - p_.gravity, z[kOmega],
-        p_.arm * (u[0] - u[1]) / p_.inertia;
+    dz << z[kVx], -thrust * (sc.s * inv_mass_), z[kVy], (thrust * sc.c - weight_) * inv_mass_, z[kOmega],
+        arm_over_inertia_ * (u[0] - u[1]);
     return z + p_.dt * dz;
   }
   EulerJacobians euler_jacobians(const Vec2& u, SinCos sc) const {
-    const double h = p_.dt, thrust = u[0] + u[1];
-    return {h * 1.0, h * (-thrust * sc.c / p_.mass), h * (-thrust * sc.s / p_.mass), h * (-sc.s / p_.mass),
-            h * (sc.c / p_.mass), h * (p_.arm / p_.inertia)};
+    const double h = p_.dt, thrust = u[0] + u[1], s_m = sc.s * inv_mass_, c_m = sc.c * inv_mass_;
+    return {h * 1.0, h * (-thrust * c_m), h * (-thrust * s_m), h * (-s_m), h * c_m, h * arm_over_inertia_};
   }
 
   // u* = mg/2 per rotor (§1.2; ERRATA: not mg).
@@ -180,6 +183,10 @@ class PlanarQuadrotor {
   }
 
   ModelParams p_;
+  // Multiplications on the rollout's serial chain z_n → u_n → z_n+1 instead of divisions (13
+  // cycles of latency each). The weight mg is subtracted before scaling by 1/m, so that hover
+  // thrust, u1 + u2 = 2 · (mg/2) = mg exactly, is an exact equilibrium for any m and g.
+  double inv_mass_, weight_, arm_over_inertia_;
 };
 
 }  // namespace quadlab
