@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 
 #include "quadlab/lqr.hpp"
 #include "quadlab/plan.hpp"
@@ -91,6 +92,40 @@ TEST(Lqr, DenseCoupledSystemSolvesItsDare) {
   ASSERT_TRUE(s.converged);
   EXPECT_LT(dare_residual(A, B, Q, R, s.P).cwiseAbs().maxCoeff(), 1e-9 * s.P.cwiseAbs().maxCoeff());
   EXPECT_LT(s.spectral_radius, 1.0);
+}
+
+// The doubling stops as soon as the next step's change is bounded below the tolerance,
+// ‖A_{k+1}‖² ‖P‖, without taking that step. Its P must then be within the tolerance of the
+// fixed point that doubling reaches when it runs until P stops changing at all (tolerance 0).
+TEST(Lqr, StoppingOnTheNextStepsBoundStaysWithinTheTolerance) {
+  std::srand(5);
+  struct Case {
+    const char* name;
+    Mat6 A, Q;
+    Mat62 B;
+    Mat2 R;
+  };
+  std::vector<Case> cases;
+  for (const char* name : {"hover", "vertical", "flip"}) {
+    const Spec spec = *scenario_spec(name);
+    const PlanarQuadrotor m(spec.model);
+    const Jacobians J = m.linearize(Vec6::Zero(), m.hover());
+    cases.push_back({name, J.A, weight_at(spec, spec.horizon).asDiagonal(), J.B, spec.controller.R.asDiagonal()});
+  }
+  const Mat6 F = Mat6::Random();
+  cases.push_back({"dense", Mat6::Identity() + 0.05 * Mat6::Random(), F * F.transpose() + Mat6::Identity(),
+                   Mat62::Random(), (Mat2() << 2.0, 0.5, 0.5, 1.0).finished()});
+  bool stopped_early = false;
+  for (const Case& c : cases) {
+    const LqrSolution s = solve_dare(c.A, c.B, c.Q, c.R);
+    const LqrSolution fixed = solve_dare(c.A, c.B, c.Q, c.R, {.tolerance = 0.0, .max_iterations = 60});
+    ASSERT_TRUE(s.converged) << c.name;
+    EXPECT_LE((s.P - fixed.P).norm(), 1e-12 * fixed.P.norm()) << c.name;
+    // Stopped by the bound: the last step still changed P by more than the tolerance.
+    const LqrSolution before = solve_dare(c.A, c.B, c.Q, c.R, {.max_iterations = s.iterations - 1});
+    stopped_early = stopped_early || (s.P - before.P).norm() > 1e-12 * s.P.norm();
+  }
+  EXPECT_TRUE(stopped_early);  // the bound, not the change alone, ended at least one solve (hover)
 }
 
 TEST(Lqr, UncontrollableUnstableModeDoesNotConverge) {

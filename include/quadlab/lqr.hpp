@@ -14,7 +14,7 @@
 namespace quadlab {
 
 struct LqrSettings {
-  double tolerance = 1e-12;   // stop when ‖P_{k+1} − P_k‖ ≤ tolerance · ‖P_{k+1}‖
+  double tolerance = 1e-12;   // stop once ‖P_{k+1} − P_k‖ ≤ tolerance · ‖P_{k+1}‖, or is bounded so (below)
   int max_iterations = 100;   // doubling steps; each squares the contraction, so ~20 suffice
 };
 
@@ -117,6 +117,13 @@ inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, cons
     H = 0.5 * (H_next + H_next.transpose());
     if (!H.allFinite()) break;
     if (change <= settings.tolerance * H.norm()) {
+      s.converged = true;
+      break;
+    }
+    // The next step would add A_{k+1}ᵀ H (I + G H)⁻¹ A_{k+1}. With G, H positive semi-definite,
+    // H (I + G H)⁻¹ = (H⁻¹ + G)⁻¹ ⪯ H, so that step changes H by at most ‖A_{k+1}‖² ‖H‖
+    // (Frobenius norms): once ‖A_{k+1}‖² is below the tolerance, it would stop there anyway.
+    if (LWA.topRows<6>().squaredNorm() <= settings.tolerance) {
       s.converged = true;
       break;
     }
