@@ -113,10 +113,14 @@ inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, cons
     Mat12x6 LWA;
     LWA.noalias() = L.lazyProduct(WA);  // beyond 20 rows + columns + depth Eigen would pack for GEMM
     const Mat6 H_next = H + LWA.bottomRows<6>();
-    const double change = (H_next - H).norm();
+    const double change = LWA.bottomRows<6>().norm();
     H = 0.5 * (H_next + H_next.transpose());
-    if (!H.allFinite()) break;
-    if (change <= settings.tolerance * H.norm()) {
+    const double size = H.norm();
+    if (!std::isfinite(change) || !std::isfinite(size)) {  // blown up: reported below
+      H.setConstant(NAN);
+      break;
+    }
+    if (change <= settings.tolerance * size) {
       s.converged = true;
       break;
     }
