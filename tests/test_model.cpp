@@ -93,7 +93,7 @@ TEST(Model, HoverIsMgOverTwoAndAnEquilibrium) {
 
 // Exactly, for any mass and gravity: the vertical acceleration is (u1 + u2 − mg)/m, and hover
 // thrust 2 · (mg/2) is mg to the bit. Dividing first, (u1 + u2)/m − g, left up to an ulp of g
-// (m = 0.7 on the Moon: fl(fl(mg)/m) ≠ g), and a resting vehicle then drifted and iLQR iterated.
+// (m = 0.7 on the Moon: fl(fl(mg)/m) ≠ g), so a vehicle at rest drifted.
 TEST(Model, HoverIsAnExactEquilibriumForAnyMassAndGravity) {
   for (const double mass : {0.1, 0.2, 0.6, 0.7, 0.8, 2.7})
     for (const double gravity : {9.81, 9.80665, 3.71, 1.62}) {
