@@ -70,14 +70,7 @@ class PlanarQuadrotor {
   const ModelParams& params() const { return p_; }
 
   // ż = f(z, u), eqs. 1–6 with the torque r(u1 − u2)/I.
-  Vec6 f(const Vec6& z, const Vec2& u) const {
-    const double thrust = u[0] + u[1];
-    const double s = std::sin(z[kTheta]), c = std::cos(z[kTheta]);
-    Vec6 dz;
-    dz << z[kVx], -thrust * (s * inv_mass_), z[kVy], (thrust * c - weight_) * inv_mass_, z[kOmega],
-        arm_over_inertia_ * (u[0] - u[1]);
-    return dz;
-  }
+  Vec6 f(const Vec6& z, const Vec2& u) const { return f(z, u, sincos_theta(z)); }
 
   // ∂f/∂z and ∂f/∂u of the continuous dynamics.
   void f_jacobians(const Vec6& z, const Vec2& u, Mat6& Fz, Mat62& Fu) const {
@@ -120,11 +113,7 @@ class PlanarQuadrotor {
   bool is_euler() const { return p_.integrator == Integrator::euler; }
   // Same operations, in the same order, as step() and linearize(): the results are bit-identical.
   Vec6 euler_step(const Vec6& z, const Vec2& u, SinCos sc) const {
-    const double thrust = u[0] + u[1];
-    Vec6 dz;
-    dz << z[kVx], -thrust * (sc.s * inv_mass_), z[kVy], (thrust * sc.c - weight_) * inv_mass_, z[kOmega],
-        arm_over_inertia_ * (u[0] - u[1]);
-    return z + p_.dt * dz;
+    return z + p_.dt * f(z, u, sc);
   }
   EulerJacobians euler_jacobians(const Vec2& u, SinCos sc) const {
     const double h = p_.dt, thrust = u[0] + u[1], s_m = sc.s * inv_mass_, c_m = sc.c * inv_mass_;
@@ -142,6 +131,15 @@ class PlanarQuadrotor {
   }
 
  private:
+  // f with sinθ, cosθ given: the one definition that f and the Euler step share.
+  Vec6 f(const Vec6& z, const Vec2& u, SinCos sc) const {
+    const double thrust = u[0] + u[1];
+    Vec6 dz;
+    dz << z[kVx], -thrust * (sc.s * inv_mass_), z[kVy], (thrust * sc.c - weight_) * inv_mass_, z[kOmega],
+        arm_over_inertia_ * (u[0] - u[1]);
+    return dz;
+  }
+
   Vec6 rk4_step(const Vec6& z, const Vec2& u) const {
     const double h = p_.dt;
     const Vec6 k1 = f(z, u);
