@@ -41,7 +41,7 @@ TEST(Lqr, HoverDareResidualVanishesAndTheLoopIsStable) {
   ASSERT_TRUE(s.converged);
   EXPECT_LT(dare_residual(J.A, J.B, Q, R, s.P).cwiseAbs().maxCoeff(), 1e-8 * s.P.cwiseAbs().maxCoeff());
   EXPECT_LT(s.spectral_radius, 1.0);
-  EXPECT_LT((s.P - s.P.transpose()).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ((s.P - s.P.transpose()).cwiseAbs().maxCoeff(), 0.0);  // symmetrised on return
   EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat6>(s.P).eigenvalues().minCoeff(), 0.0);
 }
 

@@ -87,8 +87,9 @@ inline bool solve6_transposed(Mat6 Wt, Mat12x6& T) {
 inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, const Mat2& R,
                               const LqrSettings& settings = {}) {
   LqrSolution s;
-  // G and H stay exactly symmetric, so Wᵀ = (I + G H)ᵀ = I + H G and Gᵀ = G: the solve works on
-  // transposes without transposing anything but A_k.
+  // G and H are symmetric (to rounding: the steps' products are not symmetrised), so
+  // Wᵀ = (I + G H)ᵀ = I + H G and Gᵀ = G: the solve works on transposes without transposing
+  // anything but A_k. P is symmetrised once, at the end.
   Mat6 Ak = A;
   Mat6 G = B * solve2(R, B.transpose());
   G = 0.5 * (G + G.transpose()).eval();
@@ -112,9 +113,8 @@ inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, cons
     L.bottomRows<6>().noalias() = Ak.transpose() * H;
     Mat12x6 LWA;
     LWA.noalias() = L.lazyProduct(WA);  // beyond 20 rows + columns + depth Eigen would pack for GEMM
-    const Mat6 H_next = H + LWA.bottomRows<6>();
+    H += LWA.bottomRows<6>();
     const double change = LWA.bottomRows<6>().norm();
-    H = 0.5 * (H_next + H_next.transpose());
     const double size = H.norm();
     if (!std::isfinite(change) || !std::isfinite(size)) {  // blown up: reported below
       H.setConstant(NAN);
@@ -132,11 +132,10 @@ inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, cons
       break;
     }
     const Mat6 AkWG = Ak * WG;  // G and A_k only once H goes on
-    G = G + AkWG * Ak.transpose();
-    G = 0.5 * (G + G.transpose()).eval();
+    G += AkWG * Ak.transpose();
     Ak = LWA.topRows<6>();
   }
-  s.P = H;
+  s.P = 0.5 * (H + H.transpose());
   if (!s.P.allFinite()) {  // an unstabilisable pair: the doubling blew up
     s.converged = false;
     s.spectral_radius = INFINITY;
