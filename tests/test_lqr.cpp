@@ -2,8 +2,11 @@
 // Riccati recursion.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdlib>
+#include <random>
 #include <vector>
 
 #include "quadlab/lqr.hpp"
@@ -126,6 +129,48 @@ TEST(Lqr, StoppingOnTheNextStepsBoundStaysWithinTheTolerance) {
     stopped_early = stopped_early || (s.P - before.P).norm() > 1e-12 * s.P.norm();
   }
   EXPECT_TRUE(stopped_early);  // the bound, not the change alone, ended at least one solve (hover)
+}
+
+// The largest distance from an eigenvalue of the returned loop A + BK to the nearest eigenvalue of
+// the same matrix found in long double (64-bit mantissa against double's 53).
+double pole_error(const Mat6& A, const Mat62& B, const LqrSolution& s) {
+  using MatL = Eigen::Matrix<long double, 6, 6>;
+  const MatL Acl = A.cast<long double>() + B.cast<long double>() * s.K.cast<long double>();
+  const Eigen::EigenSolver<MatL> reference(Acl, false);
+  long double worst = 0.0L;
+  for (const std::complex<double>& e : s.eigenvalues) {
+    long double nearest = INFINITY;
+    for (int j = 0; j < 6; ++j)
+      nearest = std::min(nearest, std::abs(std::complex<long double>(e.real(), e.imag()) - reference.eigenvalues()[j]));
+    worst = std::max(worst, nearest);
+  }
+  return static_cast<double>(worst);
+}
+
+// At dt = 0.01 the closed-loop poles sit within a few hundredths of 1. Found from A + BK itself,
+// QR's error is a few ulps of 1 (median 1.6e-15 over these weights); found from A + BK − I, whose
+// norm is that of the offsets, it is below one ulp of 1 (2.2e-16) for most of them.
+TEST(Lqr, ClosedLoopPolesAreAccurateToAnUlpOfOne) {
+  const Spec spec = *scenario_spec("hover");
+  const PlanarQuadrotor m(spec.model);
+  const Jacobians J = m.linearize(Vec6::Zero(), m.hover());
+  const LqrSolution hover = solve_dare(J.A, J.B, spec.controller.Q.asDiagonal(), spec.controller.R.asDiagonal());
+  EXPECT_LT(pole_error(J.A, J.B, hover), 2.2e-16);  // 1.5e-15 from A + BK
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> decade(-2.0, 2.0);
+  std::vector<double> errors;
+  for (int t = 0; t < 200; ++t) {
+    Vec6 q;
+    Vec2 r;
+    for (double& w : q) w = std::pow(10.0, decade(rng));
+    for (double& w : r) w = std::pow(10.0, decade(rng));
+    const LqrSolution s = solve_dare(J.A, J.B, q.asDiagonal(), r.asDiagonal());
+    ASSERT_TRUE(s.converged);
+    errors.push_back(pole_error(J.A, J.B, s));
+  }
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[100], 2.2e-16) << "median";
+  EXPECT_LT(errors[199], 2e-14) << "worst";
 }
 
 TEST(Lqr, UncontrollableUnstableModeDoesNotConverge) {

@@ -145,9 +145,14 @@ inline LqrSolution solve_dare(const Mat6& A, const Mat62& B, const Mat6& Q, cons
   s.iterations = std::min(s.iterations, settings.max_iterations);
   s.K = lqr_gain(A, B, R, s.P);
   s.residual = dare_residual(A, B, Q, R, s.P).cwiseAbs().maxCoeff();
-  const Eigen::EigenSolver<Mat6> eig(A + B * s.K, false);
+  // The poles of a sampled system sit near 1 (z = e^{λ dt}); their offsets from 1 carry the
+  // information, so they are found as eigenvalues of A + BK − I: QR's error scales with the norm
+  // of the matrix it is given (test_lqr: the median error falls from 7 ulps of 1 to under one).
+  Mat6 Acl_minus_I = A + B * s.K;
+  Acl_minus_I.diagonal().array() -= 1.0;
+  const Eigen::EigenSolver<Mat6> eig(Acl_minus_I, false);
   for (int i = 0; i < 6; ++i) {
-    s.eigenvalues[i] = eig.eigenvalues()[i];
+    s.eigenvalues[i] = eig.eigenvalues()[i] + 1.0;
     s.spectral_radius = std::max(s.spectral_radius, std::abs(s.eigenvalues[i]));
   }
   // Doubling can also settle on a non-stabilising root (an unstable mode nothing actuates); the
