@@ -101,27 +101,26 @@ bool StreamGate::enter(int target_streams) {
   return false;
 }
 
-void serve_events(httplib::Response& res, std::shared_ptr<Session> session, std::optional<std::uint64_t> last_event_id,
-                  StreamGate& gate) {
-  if (!gate.enter(*session)) {
-    res.set_header("Retry-After", "5");
-    throw ApiError(503, ErrorCode::stream_limit,
-                   "at most " + std::to_string(gate.max_per_session()) + " streams per session and " +
-                       std::to_string(gate.max_total()) + " in all are open at once; close one or retry");
-  }
-  // The provider (and with it the stream and its count) lives as long as the response does, so a
-  // client that vanishes frees its stream however the connection ends.
-  std::shared_ptr<EventStream> stream;
-  try {
-    stream = std::make_shared<EventStream>(std::move(session), last_event_id, gate);
-  } catch (...) {
-    gate.leave();
-    throw;
-  }
+void enter_or_refuse(httplib::Response& res, StreamGate& gate, int target_streams, const char* what) {
+  if (gate.enter(target_streams)) return;
+  res.set_header("Retry-After", "5");
+  throw ApiError(503, ErrorCode::stream_limit,
+                 "at most " + std::to_string(gate.max_per_session()) + " streams per " + what + " and " +
+                     std::to_string(gate.max_total()) + " in all are open at once; close one or retry");
+}
+
+void set_event_stream(httplib::Response& res, std::function<bool(httplib::DataSink&)> pump) {
   res.set_header("Cache-Control", "no-cache");
   res.set_header("X-Accel-Buffering", "no");
   res.set_chunked_content_provider("text/event-stream",
-                                   [stream](std::size_t, httplib::DataSink& sink) { return stream->pump(sink); });
+                                   [pump = std::move(pump)](std::size_t, httplib::DataSink& sink) { return pump(sink); });
+}
+
+void serve_events(httplib::Response& res, std::shared_ptr<Session> session, std::optional<std::uint64_t> last_event_id,
+                  StreamGate& gate) {
+  const int open = session->streams();
+  open_event_stream(res, gate, open, "session",
+                    [&] { return std::make_shared<EventStream>(std::move(session), last_event_id, gate); });
 }
 
 }  // namespace quadlab::server

@@ -2,6 +2,7 @@
 // GET /api/sessions/{id}/events: a session's text/event-stream (docs/API.md, "Live sessions").
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -21,9 +22,8 @@ class StreamGate {
   int max_per_session() const { return max_per_session_; }
   int open() const { return open_.load(); }
 
-  // Takes one place for a stream of `session`; false when a cap is reached.
-  bool enter(const Session& session) { return enter(session.streams()); }
-  // The same for any target (a session, a sweep) that has `target_streams` open already.
+  // Takes one place for a stream of a target (a session, a sweep) that has `target_streams` open
+  // already; false when a cap is reached.
   bool enter(int target_streams);
   void leave() { open_.fetch_sub(1); }
 
@@ -35,6 +35,31 @@ class StreamGate {
 
 // Appends one event ("event:", "id:" when given, "data:" and the blank line); `data` is one line.
 void append_event(std::string& out, const char* event, const std::string& data, const std::string* id = nullptr);
+
+// Takes a place in `gate` for a stream of a target (`what`: "session", "sweep") that has
+// `target_streams` open, or throws ApiError 503 stream_limit (with Retry-After set on `res`).
+void enter_or_refuse(httplib::Response& res, StreamGate& gate, int target_streams, const char* what);
+
+// Makes `res` a text/event-stream whose chunks `pump` writes, uncached and unbuffered by proxies.
+void set_event_stream(httplib::Response& res, std::function<bool(httplib::DataSink&)> pump);
+
+// Opens an event stream on `res`: takes a place in `gate` (enter_or_refuse), builds the stream with
+// make() — a shared_ptr to a type with `bool pump(httplib::DataSink&)` that takes the place over and
+// gives it back when destroyed — and hands its pump to the response. The provider, and with it the
+// stream, lives as long as the response does, so a client that vanishes frees its place however
+// the connection ends.
+template <class Make>
+void open_event_stream(httplib::Response& res, StreamGate& gate, int target_streams, const char* what, Make make) {
+  enter_or_refuse(res, gate, target_streams, what);
+  decltype(make()) stream;
+  try {
+    stream = make();
+  } catch (...) {
+    gate.leave();
+    throw;
+  }
+  set_event_stream(res, [stream](httplib::DataSink& sink) { return stream->pump(sink); });
+}
 
 // Makes `res` stream `session`'s events, resuming after the frame id `last_event_id` when given.
 // The stream holds the session alive and counts as one of its open streams until it ends. Throws

@@ -5,7 +5,6 @@
 #include <fstream>
 #include <string>
 
-#include "api_error.hpp"
 #include "sweep_codec.hpp"
 #include "sweep_view_codec.hpp"
 
@@ -108,23 +107,8 @@ class RowsReader {
 }  // namespace
 
 void serve_sweep_events(httplib::Response& res, std::shared_ptr<SweepJob> job, StreamGate& gate) {
-  if (!gate.enter(job->streams().load())) {
-    res.set_header("Retry-After", "5");
-    throw ApiError(503, ErrorCode::stream_limit,
-                   "at most " + std::to_string(gate.max_per_session()) + " streams per sweep and " +
-                       std::to_string(gate.max_total()) + " in all are open at once; close one or retry");
-  }
-  std::shared_ptr<SweepEventStream> stream;
-  try {
-    stream = std::make_shared<SweepEventStream>(std::move(job), gate);
-  } catch (...) {
-    gate.leave();
-    throw;
-  }
-  res.set_header("Cache-Control", "no-cache");
-  res.set_header("X-Accel-Buffering", "no");
-  res.set_chunked_content_provider("text/event-stream",
-                                   [stream](std::size_t, httplib::DataSink& sink) { return stream->pump(sink); });
+  const int open = job->streams().load();
+  open_event_stream(res, gate, open, "sweep", [&] { return std::make_shared<SweepEventStream>(std::move(job), gate); });
 }
 
 void serve_sweep_rows(httplib::Response& res, std::shared_ptr<SweepJob> job, bool csv) {

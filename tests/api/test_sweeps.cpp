@@ -4,7 +4,9 @@
 #include <filesystem>
 #include <sstream>
 
+#include "raw_socket.hpp"
 #include "server_fixture.hpp"
+#include "sse.hpp"
 #include "sse_reader.hpp"
 #include "sweep_codec.hpp"
 #include "sweep_pool.hpp"
@@ -128,6 +130,33 @@ TEST(Sweeps, RowsAndAggregatesEqualTheSameSweepRunInProcess) {
   EXPECT_EQ(view["axes"], json::parse(R"([{"path": "controller.R", "values": [[1, 1], [10, 10]]},
                                           {"path": "model.mass", "values": [0.5, 1.0, 1.5]}])"));
   expect_error(cli.Get(("/api/sweeps/" + id + "/rows?format=xml").c_str()), 422, "invalid_field", "format");
+}
+
+// A sweep's event streams are capped like a session's (8 by default, 2 here): past the cap the
+// stream is refused with 503 stream_limit, and the other streams stay open.
+TEST(Sweeps, EventStreamsAreCappedPerSweep) {
+  auto config = sweep_config();
+  config.streams_per_session = 2;
+  TestServer server(config);
+  httplib::Client cli = server.client();
+  const std::string id = post_sweep(cli, {{"base", hover_base(1000)}, {"seeds", 100000}})["id"];
+  std::vector<std::unique_ptr<RawSocket>> streams;
+  for (int i = 0; i < 3; ++i) {
+    streams.push_back(std::make_unique<RawSocket>(server.port()));
+    streams.back()->send("GET /api/sweeps/" + id + "/events HTTP/1.1\r\nHost: x\r\n\r\n");
+    streams.back()->read_until("\r\n\r\n", std::chrono::seconds(3));
+  }
+  EXPECT_EQ(streams[0]->status(), 200) << streams[0]->received();
+  EXPECT_EQ(streams[1]->status(), 200) << streams[1]->received();
+  streams[2]->read_until("}}", std::chrono::seconds(3));
+  EXPECT_EQ(streams[2]->status(), 503) << streams[2]->received();
+  EXPECT_NE(streams[2]->received().find("\"stream_limit\""), std::string::npos);
+  EXPECT_NE(streams[2]->received().find("streams per sweep"), std::string::npos);
+  EXPECT_NE(streams[2]->received().find("Retry-After: 5"), std::string::npos);
+  EXPECT_EQ(server.app().streams().open(), 2);
+  const auto res = cli.Delete(("/api/sweeps/" + id).c_str());
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 204);
 }
 
 TEST(Sweeps, EventsShowProgressEveryCellAndTheEnd) {
