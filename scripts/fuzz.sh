@@ -15,9 +15,6 @@ targets=("$@"); [ ${#targets[@]} -gt 0 ] || targets=(json_parse spec scan_head)
 dir=build-asan
 
 scripts/setup.sh --no-web
-if [ -f "$dir/CMakeCache.txt" ] && ! grep -q '^CMAKE_CXX_COMPILER:.*clang' "$dir/CMakeCache.txt"; then
-  rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"  # configured with gcc before: start over with clang
-fi
 scripts/configure.sh "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++-14 \
       -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DQUADLAB_FUZZ=ON \
       -DQUADLAB_SANITIZE=address,undefined -DQUADLAB_ARCH=baseline -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF

@@ -48,11 +48,6 @@ if [ "${1:-}" = "--sanitize" ]; then
       dir=build-asan; targets=()
       config=(-DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DQUADLAB_FUZZ=ON);;
   esac
-  # A build directory configured with another compiler starts over.
-  if [ -f "$dir/CMakeCache.txt" ]; then
-    is_clang=$(grep -c '^CMAKE_CXX_COMPILER:.*clang' "$dir/CMakeCache.txt" || true)
-    if [ "$is_clang" != "$([ "$dir" = build-asan ] && echo 1 || echo 0)" ]; then rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"; fi
-  fi
   # The instrumented builds are of the portable instruction set (they check the code, not the ISA).
   scripts/configure.sh "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo "${config[@]}" -DQUADLAB_ARCH=baseline \
         -DQUADLAB_SANITIZE="$sanitizers" -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF
