@@ -94,7 +94,7 @@ void append_event(std::string& out, const char* event, const std::string& data, 
 }
 
 bool StreamGate::enter(int target_streams) {
-  if (target_streams >= max_per_session_) return false;
+  if (target_streams >= max_per_target_) return false;
   int n = open_.load();
   while (n < max_total_)
     if (open_.compare_exchange_weak(n, n + 1)) return true;
@@ -105,7 +105,7 @@ void enter_or_refuse(httplib::Response& res, StreamGate& gate, int target_stream
   if (gate.enter(target_streams)) return;
   res.set_header("Retry-After", "5");
   throw ApiError(503, ErrorCode::stream_limit,
-                 "at most " + std::to_string(gate.max_per_session()) + " streams per " + what + " and " +
+                 "at most " + std::to_string(gate.max_per_target()) + " streams per " + what + " and " +
                      std::to_string(gate.max_total()) + " in all are open at once; close one or retry");
 }
 

@@ -1,5 +1,6 @@
 #pragma once
-// GET /api/sessions/{id}/events: a session's text/event-stream (docs/API.md, "Live sessions").
+// Server-sent event streams: the caps on open streams, the opener that session and sweep streams
+// share, and GET /api/sessions/{id}/events, a session's text/event-stream (docs/API.md, "Live sessions").
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -17,9 +18,9 @@ inline constexpr int kMaxFramesPerSecond = 60;
 // worker count and REST calls are always answered (docs/API.md, "Limits").
 class StreamGate {
  public:
-  StreamGate(int max_total, int max_per_target) : max_total_(max_total), max_per_session_(max_per_target) {}
+  StreamGate(int max_total, int max_per_target) : max_total_(max_total), max_per_target_(max_per_target) {}
   int max_total() const { return max_total_; }
-  int max_per_session() const { return max_per_session_; }
+  int max_per_target() const { return max_per_target_; }
   int open() const { return open_.load(); }
 
   // Takes one place for a stream of a target (a session, a sweep) that has `target_streams` open
@@ -29,7 +30,7 @@ class StreamGate {
 
  private:
   const int max_total_;
-  const int max_per_session_;
+  const int max_per_target_;
   std::atomic<int> open_{0};
 };
 
