@@ -109,11 +109,10 @@ void enter_or_refuse(httplib::Response& res, StreamGate& gate, int target_stream
                      std::to_string(gate.max_total()) + " in all are open at once; close one or retry");
 }
 
-void set_event_stream(httplib::Response& res, std::function<bool(httplib::DataSink&)> pump) {
+void set_event_stream(httplib::Response& res, httplib::ContentProviderWithoutLength provider) {
   res.set_header("Cache-Control", "no-cache");
   res.set_header("X-Accel-Buffering", "no");
-  res.set_chunked_content_provider("text/event-stream",
-                                   [pump = std::move(pump)](std::size_t, httplib::DataSink& sink) { return pump(sink); });
+  res.set_chunked_content_provider("text/event-stream", std::move(provider));
 }
 
 void serve_events(httplib::Response& res, std::shared_ptr<Session> session, std::optional<std::uint64_t> last_event_id,

@@ -3,7 +3,6 @@
 // share, and GET /api/sessions/{id}/events, a session's text/event-stream (docs/API.md, "Live sessions").
 #include <atomic>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <optional>
 
@@ -41,8 +40,8 @@ void append_event(std::string& out, const char* event, const std::string& data, 
 // `target_streams` open, or throws ApiError 503 stream_limit (with Retry-After set on `res`).
 void enter_or_refuse(httplib::Response& res, StreamGate& gate, int target_streams, const char* what);
 
-// Makes `res` a text/event-stream whose chunks `pump` writes, uncached and unbuffered by proxies.
-void set_event_stream(httplib::Response& res, std::function<bool(httplib::DataSink&)> pump);
+// Makes `res` a text/event-stream whose chunks `provider` writes, uncached and unbuffered by proxies.
+void set_event_stream(httplib::Response& res, httplib::ContentProviderWithoutLength provider);
 
 // Opens an event stream on `res`: takes a place in `gate` (enter_or_refuse), builds the stream with
 // make() — a shared_ptr to a type with `bool pump(httplib::DataSink&)` that takes the place over and
@@ -59,7 +58,7 @@ void open_event_stream(httplib::Response& res, StreamGate& gate, int target_stre
     gate.leave();
     throw;
   }
-  set_event_stream(res, [stream](httplib::DataSink& sink) { return stream->pump(sink); });
+  set_event_stream(res, [stream](std::size_t, httplib::DataSink& sink) { return stream->pump(sink); });
 }
 
 // Makes `res` stream `session`'s events, resuming after the frame id `last_event_id` when given.
