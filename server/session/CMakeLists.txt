@@ -1,6 +1,7 @@
 add_library(quadlab_session STATIC
   flight_plan.cpp
   live_mpc.cpp
+  random_id.cpp
   session.cpp
   session_events.cpp
   session_manager.cpp

@@ -2,10 +2,9 @@
 // POSTs cannot overshoot it), ids, and the reaper of sessions nobody watches or commands.
 #include "session_manager.hpp"
 
-#include <cstdio>
-#include <random>
 #include <vector>
 
+#include "random_id.hpp"
 #include "session.hpp"
 
 namespace quadlab::server {
@@ -48,14 +47,7 @@ std::shared_ptr<Session> SessionManager::create(const Spec& spec, double speed) 
   }
   std::lock_guard lock(mutex_);
   --reserved_;
-  static thread_local std::mt19937_64 rng{std::random_device{}()};
-  std::string id;
-  do {
-    // Unguessable enough that one page cannot drive another's session by counting.
-    char buf[16];
-    std::snprintf(buf, sizeof buf, "s%06llx", static_cast<unsigned long long>(rng() & 0xffffff));
-    id = buf;
-  } while (sessions_.count(id) != 0);
+  const std::string id = random_id('s');
   auto session = std::make_shared<Session>(id, spec, speed, std::move(initial), config_.session);
   sessions_.emplace(id, session);
   return session;

@@ -4,9 +4,9 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cstdio>
 #include <limits>
-#include <random>
+
+#include "random_id.hpp"
 
 namespace quadlab::server {
 
@@ -43,7 +43,7 @@ SweepManager::~SweepManager() {
 std::shared_ptr<SweepJob> SweepManager::create(Sweep sweep, SweepLabels labels) {
   const std::lock_guard lock(mutex_);
   if (static_cast<int>(jobs_.size()) >= config_.max_kept && !evict_one_finished()) return nullptr;
-  const std::string id = new_id();
+  const std::string id = random_id('w');
   auto job = std::make_shared<SweepJob>(id, std::move(sweep), std::move(labels), folder_ / (id + ".jsonl"),
                                         config_.encode_row);
   jobs_.emplace(id, job);
@@ -111,15 +111,5 @@ bool SweepManager::evict_one_finished() {
   return false;
 }
 
-std::string SweepManager::new_id() const {
-  static thread_local std::mt19937_64 rng{std::random_device{}()};
-  std::string id;
-  do {
-    char buf[16];
-    std::snprintf(buf, sizeof buf, "w%06llx", static_cast<unsigned long long>(rng() & 0xffffff));
-    id = buf;
-  } while (jobs_.count(id) != 0);
-  return id;
-}
 
 }  // namespace quadlab::server

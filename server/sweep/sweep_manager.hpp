@@ -49,7 +49,6 @@ class SweepManager {
  private:
   void runner_loop();
   bool evict_one_finished();  // mutex_ held
-  std::string new_id() const; // mutex_ held
 
   const SweepManagerConfig config_;
   const std::filesystem::path folder_;
