@@ -45,6 +45,11 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--max-sessions", serve.max_sessions, "Live-session limit")->capture_default_str()->check(CLI::Range(1, 1024));
   serve_cmd->add_option("--threads", serve.threads, "Worker threads")->capture_default_str()->check(CLI::Range(1, 1024));
   serve_cmd->add_option("--sweep-dir", serve.sweep_dir, "Folder for sweep rows (default: the temp folder)");
+  serve_cmd->add_option("--allow-host", serve.allow_hosts, "Another name of this server, NAME or NAME:PORT (a proxy's public name); repeatable");
+  CLI::Option* token_opt = serve_cmd->add_option("--token", serve.token,
+      "Require this token (Authorization: Bearer, or the cookie /?token= sets); generated when binding beyond loopback")
+      ->envname("QUADLAB_TOKEN");
+  serve_cmd->add_flag("--no-token", serve.no_token, "Serve beyond loopback without a token")->excludes(token_opt);
 
   try {
     app.parse(argc, argv);

@@ -54,6 +54,9 @@ struct ServeOptions {
   int max_sessions = 32;
   int threads = 64;
   std::string sweep_dir;  // where sweep rows go; empty: the system's temp folder
+  std::vector<std::string> allow_hosts;  // further Host names, NAME or NAME:PORT
+  std::string token;      // required on every route but /api/health; empty: none (see no_token)
+  bool no_token = false;  // serve beyond loopback without a token, as asked
 };
 
 // quadlab serve: until SIGINT or SIGTERM.

@@ -1,4 +1,5 @@
 add_library(quadlab_http STATIC
+  access_guard.cpp
   app.cpp
   connection.cpp
   guarded_server.cpp

@@ -80,6 +80,9 @@ Server::HandlerResponse route_api(const httplib::Request& req, httplib::Response
   }
   if (is_chunked(req) && !route->bounded_body)
     return refuse(req, res, ApiError(411, ErrorCode::length_required, "send this body with a Content-Length"));
+  // Also for an empty body: a form or a no-cors fetch from another site sends one without a preflight.
+  if (!route->request.empty() && req.has_header("Content-Type") && !is_json_media(req.get_header_value("Content-Type")))
+    return refuse(req, res, not_json(req.get_header_value("Content-Type")));
   return Server::HandlerResponse::Unhandled;
 }
 
@@ -144,6 +147,7 @@ SweepManagerConfig sweep_config(const AppConfig& c, SolveGate& gate) {
 
 App::App(AppConfig config)
     : config_(std::move(config)),
+      access_(config_.access),
       solves_(std::make_unique<SolveGate>(
           config_.max_solves > 0 ? config_.max_solves : int(std::max(2u, std::thread::hardware_concurrency())))),
       sessions_(gated(config_.sessions, *solves_)),
@@ -158,6 +162,12 @@ App::App(AppConfig config)
 
 App::~App() = default;
 
+int App::bind(const std::string& host, int port) {
+  const int bound = port == 0 ? http_.bind_to_any_port(host) : (http_.bind_to_port(host, port) ? port : -1);
+  if (bound > 0) access_.listening_on(host, bound);
+  return bound;
+}
+
 void App::install_handlers() {
   http_.set_payload_max_length(kMaxBodyBytes);
   // httplib's default adds SO_REUSEPORT, which lets a second `quadlab serve` bind the same port
@@ -166,8 +176,13 @@ void App::install_handlers() {
     const int yes = 1;
     ::setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
   });
-  http_.set_pre_routing_handler([root = config_.web_root](const httplib::Request& req, httplib::Response& res) {
+  http_.set_pre_routing_handler([this, root = config_.web_root](const httplib::Request& req, httplib::Response& res) {
     no_length_means_no_body(req);
+    if (const auto refused = access_.refusal(req)) {
+      if (refused->status == 401) res.set_header("WWW-Authenticate", "Bearer");
+      return refuse(req, res, *refused);
+    }
+    if (access_.log_in(req, res)) return Server::HandlerResponse::Handled;
     const bool api = req.path == "/api" || req.path.rfind("/api/", 0) == 0;
     return api ? route_api(req, res) : route_static(req, res, root);
   });

@@ -1,10 +1,11 @@
 #pragma once
 // The HTTP application: one httplib::Server with the REST routes, the session routes, the static
-// web app, the one error shape for 400/404/405/411/413/415, the body limit and the request log.
+// web app, the access checks (Host, Origin, token), the one error shape for 4xx, the body limit and the request log.
 // main.cpp and the API tests build it the same way.
 #include <memory>
 #include <string>
 
+#include "access_guard.hpp"
 #include "guarded_server.hpp"
 #include "route_context.hpp"
 #include "session_manager.hpp"
@@ -16,7 +17,8 @@ class SolveGate;
 class StreamGate;
 
 struct AppConfig {
-  std::string web_root = "web/dist";  // the built web app; a missing folder gives a hint, not a crash
+  std::string web_root = "web/dist";
+  AccessConfig access;  // Host names, token (access_guard.hpp)  // the built web app; a missing folder gives a hint, not a crash
   SessionConfig sessions;
   int threads = 64;          // workers; each open SSE stream holds one (raised to fit max_sessions)
   int rest_workers = 16;     // workers no event stream may take: REST is answered while streams are open
@@ -39,6 +41,10 @@ class App {
   App(const App&) = delete;
   App& operator=(const App&) = delete;
 
+  // Binds `host`:`port` (0: any free port) and takes them as the server's own names; the port, or
+  // -1 when it cannot be bound. Then http().listen_after_bind() serves.
+  int bind(const std::string& host, int port);
+
   GuardedServer& http() { return http_; }
   SessionManager& sessions() { return sessions_; }
   StreamGate& streams() { return *streams_; }
@@ -50,6 +56,7 @@ class App {
   void install_handlers();
 
   AppConfig config_;
+  AccessGuard access_;
   std::unique_ptr<SolveGate> solves_;   // before sessions_: their re-planners wait on it until they stop
   SessionManager sessions_;             // declared before http_: handlers use it until http_ is gone
   std::unique_ptr<StreamGate> streams_;

@@ -29,6 +29,14 @@ ApiError too_large() {
 
 }  // namespace
 
+bool is_json_media(const std::string& content_type) { return media_type(content_type) == "application/json"; }
+
+ApiError not_json(const std::string& content_type) {
+  const std::string type = media_type(content_type);
+  return ApiError(415, ErrorCode::unsupported_media_type,
+                  "the body must be application/json" + (type.empty() ? std::string() : ", not " + type), "Content-Type");
+}
+
 bool wants_csv(const httplib::Request& req) {
   if (req.has_param("format")) {
     const std::string format = req.get_param_value("format");
@@ -42,10 +50,7 @@ bool wants_csv(const httplib::Request& req) {
 json read_json_body(const httplib::Request& req) {
   if (req.body.size() > kMaxBodyBytes) throw too_large();
   if (req.body.find_first_not_of(" \t\r\n") == std::string::npos) return json::object();
-  const std::string type = media_type(req.get_header_value("Content-Type"));
-  if (type != "application/json")
-    throw ApiError(415, ErrorCode::unsupported_media_type,
-                   "the body must be application/json" + (type.empty() ? std::string() : ", not " + type));
+  if (!is_json_media(req.get_header_value("Content-Type"))) throw not_json(req.get_header_value("Content-Type"));
   return parse_json(req.body);
 }
 

@@ -19,6 +19,11 @@ inline constexpr std::size_t kMaxBodyBytes = kMaxDocumentBytes;  // enforced for
 // Content-Type is not application/json) or 400 (not valid JSON). An empty body reads as {}.
 nlohmann::json read_json_body(const httplib::Request& req);
 
+// Is this Content-Type application/json (any case, any parameters)?
+bool is_json_media(const std::string& content_type);
+// 415 naming Content-Type.
+ApiError not_json(const std::string& content_type);
+
 // CSV when asked by ?format=csv or by an Accept header that names text/csv; ?format=json forces
 // JSON. Throws ApiError 422 on field "format" for any other format.
 bool wants_csv(const httplib::Request& req);

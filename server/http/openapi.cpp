@@ -3,6 +3,7 @@
 #include <cctype>
 #include <string>
 
+#include "access_guard.hpp"
 #include "route_table.hpp"
 #include "version.hpp"
 
@@ -33,14 +34,32 @@ json success_response(const Route& r) {
   return response;
 }
 
+json error_response(std::string description) {
+  return {{"description", std::move(description)}, {"content", {{"application/json", {{"schema", ref("Error")}}}}}};
+}
+
+// Who may call (docs/API.md, "Access"): no credential on a server without a token, else the bearer
+// header or the cookie that /?token= sets. /api/health never needs one.
+json security(const Route& r) {
+  if (r.path == "/api/health") return json::array({json::object()});
+  return json::array({json::object(), {{"bearerToken", json::array()}}, {{"tokenCookie", json::array()}}});
+}
+
 json operation(const Route& r) {
   json op = {{"summary", std::string(r.summary)},
              {"operationId", std::string(r.method) + std::string(r.path)},
+             {"security", security(r)},
              {"responses",
               {{std::to_string(r.status), success_response(r)},
-               {"default",
-                {{"description", "An error: 400, 404, 405, 411, 413, 415, 422, 429 or 503 (docs/API.md)"},
-                 {"content", {{"application/json", {{"schema", ref("Error")}}}}}}}}}};
+               {"403", error_response("Host is not a name of this server, or (POST, PATCH, DELETE, WebSocket "
+                                      "upgrades) Origin is another site's: code forbidden, field Host or Origin")},
+               {"default", error_response("An error: 400, 404, 405, 411, 413, 415, 422, 429 or 503 (docs/API.md)")}}}};
+  if (r.path != "/api/health")
+    op["responses"]["401"] = error_response("The server has a token and the request did not carry it: code "
+                                            "unauthorized, field Authorization");
+  if (!r.request.empty())
+    op["responses"]["415"] = error_response("A Content-Type other than application/json, even with an empty body: "
+                                            "code unsupported_media_type, field Content-Type");
   json params = path_parameters(r.path);
   if (r.csv)
     params.push_back({{"name", "format"}, {"in", "query"}, {"required", false},
@@ -64,7 +83,13 @@ json build() {
             {"version", version()},
             {"description", "A planar-quadrotor control lab: LQR, TV-LQR and iLQR runs and live sessions."}}},
           {"paths", paths},
-          {"components", {{"schemas", openapi_schemas()}}}};
+          {"components",
+           {{"schemas", openapi_schemas()},
+            {"securitySchemes",
+             {{"bearerToken", {{"type", "http"}, {"scheme", "bearer"},
+                               {"description", "quadlab serve --token T (or QUADLAB_TOKEN): Authorization: Bearer T"}}},
+              {"tokenCookie", {{"type", "apiKey"}, {"in", "cookie"}, {"name", std::string(kTokenCookie)},
+                               {"description", "Set by GET /?token=T (HttpOnly, SameSite=Strict), which redirects to /"}}}}}}}};
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include <chrono>
 #include <string>
 
+#include "test_token.hpp"
+
 namespace quadlab::test {
 
 struct RawResponse {
@@ -61,13 +63,13 @@ inline RawResponse raw_request(int port, const std::string& request, int read_ti
 
 // A GET of `target` as sent, on a connection closed after the answer.
 inline RawResponse raw_get(int port, const std::string& target) {
-  return raw_request(port, "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  return raw_request(port, "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) + "\r\n" + test_auth() + "Connection: close\r\n\r\n");
 }
 
 // A HEAD of `target`: what the server sends, byte for byte, up to its close. A client library
 // would stop after the head whatever followed; this sees a body if one is sent.
 inline RawResponse raw_head(int port, const std::string& target) {
-  return raw_request(port, "HEAD " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\nConnection: close\r\n\r\n");
+  return raw_request(port, "HEAD " + target + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) + "\r\n" + test_auth() + "Connection: close\r\n\r\n");
 }
 
 // The value of header `name` in a raw head ("" when absent); names compare case-insensitively.

@@ -26,6 +26,8 @@
 #include <unistd.h>
 #include <nlohmann/json.hpp>
 
+#include "test_token.hpp"
+
 namespace quadlab::test {
 
 // A throwaway web root with a few files, and a secret beside it that traversal must not reach:
@@ -61,12 +63,14 @@ class TestServer {
     config.web_root = test_web_root().string();
     config.log_requests = false;
     config.threads = 48;
+    config.access.allow_hosts = {"x"};  // the raw-socket tests' placeholder Host
+    config.access.token = test_token();
     return config;
   }
 
   explicit TestServer(server::AppConfig config = default_config())
       : app_(std::make_unique<server::App>(std::move(config))) {
-    port_ = app_->http().bind_to_any_port("127.0.0.1");
+    port_ = app_->bind("127.0.0.1", 0);
     if (port_ <= 0) throw std::runtime_error("TestServer: no free port");
     thread_ = std::thread([this] { app_->http().listen_after_bind(); });
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
@@ -93,6 +97,7 @@ class TestServer {
     httplib::Client cli("127.0.0.1", port_);
     cli.set_connection_timeout(5);
     cli.set_read_timeout(30);
+    if (!test_token().empty()) cli.set_bearer_token_auth(test_token().c_str());
     return cli;
   }
 

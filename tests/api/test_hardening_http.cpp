@@ -45,13 +45,13 @@ TEST_F(HardeningTest, RefusedBodyIsNeverReadAsARequest) {
   const json view = create_session(cli_);
   ASSERT_TRUE(view.is_object());
   const std::string id = view["id"];
-  const std::string smuggled = "DELETE /api/sessions/" + id + " HTTP/1.1\r\nHost: x\r\nContent-Length: 0\r\n\r\n";
+  const std::string smuggled = "DELETE /api/sessions/" + id + " HTTP/1.1\r\n" + test_host() + "Content-Length: 0\r\n\r\n";
   const std::vector<std::string> refused = {
-      with_body("POST /api/nope HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n", smuggled),   // 404
-      with_body("PUT /api/sessions/" + id + " HTTP/1.1\r\nHost: x\r\n", smuggled),                       // 405
-      "PATCH /api/sessions/" + id + " HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: chunked\r\n\r\n" + chunked(smuggled),  // 411
-      "PATCH /api/sessions/" + id + " HTTP/1.1\r\nHost: x\r\nTransfer-Encoding: Chunked\r\n\r\n" + chunked(smuggled),  // 411
-      with_body("POST /not-a-file HTTP/1.1\r\nHost: x\r\n", smuggled),                                  // static 404
+      with_body("POST /api/nope HTTP/1.1\r\n" + test_host() + "Content-Type: application/json\r\n", smuggled),   // 404
+      with_body("PUT /api/sessions/" + id + " HTTP/1.1\r\n" + test_host(), smuggled),                       // 405
+      "PATCH /api/sessions/" + id + " HTTP/1.1\r\n" + test_host() + "Transfer-Encoding: chunked\r\n\r\n" + chunked(smuggled),  // 411
+      "PATCH /api/sessions/" + id + " HTTP/1.1\r\n" + test_host() + "Transfer-Encoding: Chunked\r\n\r\n" + chunked(smuggled),  // 411
+      with_body("POST /not-a-file HTTP/1.1\r\n" + test_host(), smuggled),                                  // static 404
   };
   for (const std::string& request : refused) {
     RawSocket s(server_.port());
@@ -72,7 +72,7 @@ TEST_F(HardeningTest, ChunkedIsRecognisedInAnyCase) {
   for (const char* coding : {"chunked", "Chunked", "CHUNKED", " chunked "}) {
     RawSocket s(server_.port());
     s.send(std::string("POST /api/sessions/") + view["id"].get<std::string>() +
-           "/commands HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nTransfer-Encoding: " + coding +
+           "/commands HTTP/1.1\r\n" + test_host() + "Content-Type: application/json\r\nTransfer-Encoding: " + coding +
            "\r\n\r\n" + chunked(R"({"action":"pause"})"));
     s.read_until_closed(3s);
     EXPECT_EQ(s.status(), 411) << coding << ": " << s.received();
@@ -82,7 +82,7 @@ TEST_F(HardeningTest, ChunkedIsRecognisedInAnyCase) {
 // Framing two readers could read two ways is refused with 400 and a close.
 TEST_F(HardeningTest, AmbiguousFramingIs400) {
   const std::string body = R"({"horizon": 3})";
-  const std::string head = "POST /api/runs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n";
+  const std::string head = "POST /api/runs HTTP/1.1\r\n" + test_host() + "Content-Type: application/json\r\n";
   const std::vector<std::string> ambiguous = {
       head + "Content-Length: 14\r\nContent-Length: 15\r\n\r\n" + body + " ",
       head + "Content-Length: abc\r\n\r\n" + body,
@@ -114,8 +114,8 @@ TEST_F(HardeningTest, UnreadableRequestsCloseTheConnection) {
 // Two requests in one write get two answers, in order (before: the second was never answered).
 TEST_F(HardeningTest, PipelinedRequestsAreAllAnswered) {
   RawSocket s(server_.port());
-  s.send("GET /api/health HTTP/1.1\r\nHost: x\r\n\r\nGET /api/scenarios/flip HTTP/1.1\r\nHost: x\r\n\r\n"
-         "GET /api/health HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  s.send("GET /api/health HTTP/1.1\r\n" + test_host() + "\r\nGET /api/scenarios/flip HTTP/1.1\r\n" + test_host() + "\r\n"
+         "GET /api/health HTTP/1.1\r\n" + test_host() + "Connection: close\r\n\r\n");
   EXPECT_TRUE(s.read_until_closed(3s));
   EXPECT_EQ(s.responses(), 3) << s.received();
   EXPECT_NE(s.received().find("\"scenario\":\"flip\""), std::string::npos);
@@ -123,11 +123,11 @@ TEST_F(HardeningTest, PipelinedRequestsAreAllAnswered) {
 
 // A head over the limits is 431; a head that stops coming is 408 at the request deadline.
 TEST_F(HardeningTest, HeadsAreBoundedInSizeCountAndTime) {
-  std::string many = "GET /api/health HTTP/1.1\r\nHost: x\r\n";
+  std::string many = "GET /api/health HTTP/1.1\r\n" + test_host();
   for (int i = 0; i < 150; ++i) many += "X-H" + std::to_string(i) + ": 1\r\n";
-  std::string large = "GET /api/health HTTP/1.1\r\nHost: x\r\nX-Big: " + std::string(40 * 1024, 'a');
+  std::string large = "GET /api/health HTTP/1.1\r\n" + test_host() + "X-Big: " + std::string(40 * 1024, 'a');
   for (const auto& [request, status] : {std::pair{many + "\r\n", 431}, std::pair{large, 431},
-                                        std::pair{std::string("GET /api/health HTTP/1.1\r\nHost: x\r\n"), 408}}) {
+                                        std::pair{std::string("GET /api/health HTTP/1.1\r\n" + test_host()), 408}}) {
     RawSocket s(server_.port());
     s.send(request);
     EXPECT_TRUE(s.read_until_closed(5s)) << "no close for a head of " << request.size() << " bytes";
@@ -145,9 +145,9 @@ TEST(HardeningWorkers, SilentClientsHoldNoWorker) {
   config.connections.request_timeout = 30s;
   TestServer server(config);
   std::vector<std::unique_ptr<RawSocket>> silent;
-  for (const char* head : {"POST /api/runs HTTP/1.1\r\nHost: x\r\ncontent-length: 100\r\n\r\n{\"hori",
-                           "POST /api/runs HTTP/1.1\r\nHost: x\r\nContent-Length: 100\r\n\r\n",
-                           "GET /api/health HTTP/1.1\r\nHost: x\r\n"}) {
+  for (const std::string& head : std::vector<std::string>{"POST /api/runs HTTP/1.1\r\n" + test_host() + "content-length: 100\r\n\r\n{\"hori",
+                                                          "POST /api/runs HTTP/1.1\r\n" + test_host() + "Content-Length: 100\r\n\r\n",
+                                                          "GET /api/health HTTP/1.1\r\n" + test_host()}) {
     for (int i = 0; i < 2 * server.app().http().threads(); ++i) {
       silent.push_back(std::make_unique<RawSocket>(server.port()));
       silent.back()->send(head);
@@ -169,7 +169,7 @@ TEST_F(HardeningTest, EventStreamsAreCapped) {
   ASSERT_TRUE(a.is_object() && b.is_object());
   const auto open_stream = [&](const json& view) {
     auto s = std::make_unique<RawSocket>(server_.port());
-    s->send("GET " + session_path(view["id"]) + "/events HTTP/1.1\r\nHost: x\r\n\r\n");
+    s->send("GET " + session_path(view["id"]) + "/events HTTP/1.1\r\n" + test_host() + "\r\n");
     s->read_until("\r\n\r\n", 3s);
     return s;
   };
@@ -200,7 +200,7 @@ TEST(HardeningStreams, PerSessionCap) {
   std::vector<std::unique_ptr<RawSocket>> streams;
   for (int i = 0; i < 3; ++i) {
     streams.push_back(std::make_unique<RawSocket>(server.port()));
-    streams.back()->send("GET " + session_path(view["id"]) + "/events HTTP/1.1\r\nHost: x\r\n\r\n");
+    streams.back()->send("GET " + session_path(view["id"]) + "/events HTTP/1.1\r\n" + test_host() + "\r\n");
     streams.back()->read_until("\r\n\r\n", 3s);
   }
   EXPECT_EQ(streams[0]->status(), 200);

@@ -63,8 +63,8 @@ TEST_F(ServerTest, WrongMethodIs405WithAllow) {
 
 TEST_F(ServerTest, NotJsonIs415) {
   expect_error(cli_.Post("/api/runs", "horizon=10", "application/x-www-form-urlencoded"), 415,
-               "unsupported_media_type", nullptr);
-  expect_error(cli_.Post("/api/lqr", "{}", "text/plain"), 415, "unsupported_media_type", nullptr);
+               "unsupported_media_type", "Content-Type");
+  expect_error(cli_.Post("/api/lqr", "{}", "text/plain"), 415, "unsupported_media_type", "Content-Type");
 }
 
 TEST_F(ServerTest, JsonContentTypeMayCarryParameters) {
@@ -161,7 +161,7 @@ TEST_F(ServerTest, ChunkedBodiesOnUnboundedRoutesAre411) {
     if (route.request.empty() || route.bounded_body) continue;
     const std::string path = concrete_path(route.path);
     const RawResponse res = raw_request(server_.port(), std::string(route.method) + " " + path +
-                                                            " HTTP/1.1\r\nHost: x\r\nConnection: close\r\nContent-Type: application/json\r\n"
+                                                            " HTTP/1.1\r\n" + test_host() + "Connection: close\r\nContent-Type: application/json\r\n"
                                                             "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n");
     EXPECT_EQ(res.status, 411) << route.method << " " << path;
     EXPECT_NE(res.body.find("length_required"), std::string::npos) << res.body;

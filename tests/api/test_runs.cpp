@@ -115,7 +115,7 @@ TEST_F(ServerTest, EmptyBodyRunsHover) {
 // `curl -X POST` sends no Content-Length: no body, answered at once rather than after a timeout.
 TEST_F(ServerTest, PostWithoutLengthRunsHoverAtOnce) {
   const auto started = std::chrono::steady_clock::now();
-  const RawResponse res = raw_request(server_.port(), "POST /api/runs HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+  const RawResponse res = raw_request(server_.port(), "POST /api/runs HTTP/1.1\r\n" + test_host() + "Connection: close\r\n\r\n");
   EXPECT_EQ(res.status, 200);
   EXPECT_LT(std::chrono::steady_clock::now() - started, std::chrono::seconds(2));
 }

@@ -92,7 +92,7 @@ TEST_F(ServerTest, WritingToAFileIs405WithAllow) {
 // A GET with these extra header lines, at the socket: the bytes exactly as sent (a client library
 // would decompress them).
 RawResponse raw_get_with(int port, const std::string& target, const std::string& headers) {
-  return raw_request(port, "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" + headers + "Connection: close\r\n\r\n");
+  return raw_request(port, "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port) + "\r\n" + test_auth() + headers + "Connection: close\r\n\r\n");
 }
 
 int header_count(const RawResponse& res, const std::string& name) {

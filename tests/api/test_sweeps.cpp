@@ -143,7 +143,7 @@ TEST(Sweeps, EventStreamsAreCappedPerSweep) {
   std::vector<std::unique_ptr<RawSocket>> streams;
   for (int i = 0; i < 3; ++i) {
     streams.push_back(std::make_unique<RawSocket>(server.port()));
-    streams.back()->send("GET /api/sweeps/" + id + "/events HTTP/1.1\r\nHost: x\r\n\r\n");
+    streams.back()->send("GET /api/sweeps/" + id + "/events HTTP/1.1\r\n" + test_host() + "\r\n");
     streams.back()->read_until("\r\n\r\n", std::chrono::seconds(3));
   }
   EXPECT_EQ(streams[0]->status(), 200) << streams[0]->received();

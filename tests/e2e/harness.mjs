@@ -26,6 +26,34 @@ const CHROMIUM_ARGS = [
 ];
 export const VIEWPORT = { width: 1280, height: 720 };
 
+// Token mode (issue 25): QUADLAB_E2E_TOKEN=T serves with --token T. Each browser profile logs in
+// once through the /?token= link, as a user does, and the tests' own requests to the server carry
+// the token in a header, as a script does. Unset: no token, loopback's default.
+export const TOKEN = process.env.QUADLAB_E2E_TOKEN ?? '';
+if (TOKEN) {
+  const plainFetch = globalThis.fetch;
+  globalThis.fetch = (input, init = {}) => {
+    const headers = new Headers(init.headers);
+    if (String(input.url ?? input).startsWith('http://127.0.0.1:') && !headers.has('Authorization')) {
+      headers.set('Authorization', `Bearer ${TOKEN}`);
+    }
+    return plainFetch(input, { ...init, headers });
+  };
+}
+const loggedIn = new WeakSet();
+
+/** In token mode, opens the server's /?token= link once in this profile (the cookie then goes
+ *  with every request of its pages, on any port of 127.0.0.1). */
+export async function logIn(context, url) {
+  if (!TOKEN || loggedIn.has(context)) return;
+  const page = await context.newPage();
+  const res = await page.goto(`${new URL(url).origin}/?token=${TOKEN}`);
+  assert.equal(res.status(), 200, 'the token link opens the dashboard');
+  assert.equal(new URL(page.url()).search, '', 'the token is gone from the address');
+  await page.close();
+  loggedIn.add(context);
+}
+
 fs.mkdirSync(OUTPUT, { recursive: true });
 
 function freePort() {
@@ -48,7 +76,8 @@ export async function startServer() {
   }
   const port = await freePort();
   const url = `http://127.0.0.1:${port}`;
-  const proc = spawn(BIN, ['serve', '--host', '127.0.0.1', '--port', String(port), '--web-root', WEB_ROOT], {
+  const access = TOKEN ? ['--token', TOKEN] : [];
+  const proc = spawn(BIN, ['serve', '--host', '127.0.0.1', '--port', String(port), '--web-root', WEB_ROOT, ...access], {
     stdio: ['ignore', 'pipe', 'pipe'],
   });
   let output = '';
@@ -141,6 +170,7 @@ const IGNORED_CONSOLE = [/GPU stall due to ReadPixels/];
  * page loads (e.g. to watch its event streams from the first message).
  */
 export async function openDashboard(context, url, { expectedErrors = [], beforeGoto } = {}) {
+  await logIn(context, url);
   const page = await context.newPage();
   await beforeGoto?.(page);
   page.problems = [];

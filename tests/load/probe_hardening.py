@@ -16,7 +16,7 @@ import urllib.request
 
 def start(binary):
     p = subprocess.Popen([binary, "serve", "--port", "0", "--threads", "20", "--max-sessions", "4",
-                          "--web-root", "/nonexistent"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+                          "--web-root", "/nonexistent", "--allow-host", "x"], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     line = p.stdout.readline()
     return p, int(line.rsplit(":", 1)[1].strip("/\n"))
 

@@ -388,7 +388,8 @@ def main():
 
     server = None
     if args.binary:
-        server = subprocess.Popen([args.binary, "serve", "--port", "0", "--web-root", "/nonexistent"],
+        server = subprocess.Popen([args.binary, "serve", "--port", "0", "--web-root", "/nonexistent",
+                                   "--allow-host", "soak"],  # the raw clients' Host
                                   stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
         line = server.stdout.readline()
         if "serving" not in line:

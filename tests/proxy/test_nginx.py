@@ -1,11 +1,15 @@
 #!/usr/bin/env python3
 """scripts/nginx/quadlab.conf in front of a real quadlab server: REST, errors and event streams.
 
-  tests/proxy/test_nginx.py BINARY [--conf scripts/nginx/quadlab.conf] [--nginx /usr/sbin/nginx]
+  tests/proxy/test_nginx.py BINARY [--conf scripts/nginx/quadlab.conf] [--nginx /usr/sbin/nginx] [--token]
 
 Starts BINARY serve on a free loopback port and Debian's nginx as a non-root user (nobody, when
 run as root) with a temporary prefix, the config's `listen 80;` and upstream `127.0.0.1:8080`
-replaced by free ports. Checks, through nginx:
+replaced by free ports; quadlab gets `--allow-host 127.0.0.1`, the name nginx passes on (the
+README's setup passes its public name), and with --token a token that every request carries.
+Checks, through nginx:
+  - access: a foreign Host or Origin is refused (403), the proxy's own origin is served; with
+    --token, no token is a 401 and the /?token= link's cookie comes through and works;
   - REST: /api/health, a run (the same JSON as straight from the server), the OpenAPI document;
   - errors pass through as quadlab's JSON: 422 naming the field, 404, 405 with Allow, and a body
     over 1 MiB (413, in the same shape, whether nginx or quadlab refuses it);
@@ -46,9 +50,14 @@ def expect(cond, msg):
         fail(msg)
 
 
-def request(port, method, path, body=None, headers=None, timeout=10):
+TOKEN = None  # with --token: quadlab's token, sent with every request() unless told otherwise
+
+
+def request(port, method, path, body=None, headers=None, timeout=10, token=True):
     c = http.client.HTTPConnection("127.0.0.1", port, timeout=timeout)
     hdrs = dict(headers or {})
+    if TOKEN and token:
+        hdrs.setdefault("Authorization", f"Bearer {TOKEN}")
     if body is not None and "Content-Type" not in hdrs:
         hdrs["Content-Type"] = "application/json"
     data = body if body is None or isinstance(body, (bytes, str)) else json.dumps(body)
@@ -68,13 +77,14 @@ def error_of(status, headers, payload, want_status, want_code, want_field):
 
 
 def start_server(binary):
-    p = subprocess.Popen([binary, "serve", "--port", "0", "--web-root", "/nonexistent"],
+    access = ["--allow-host", "127.0.0.1"] + (["--token", TOKEN] if TOKEN else [])
+    p = subprocess.Popen([binary, "serve", "--port", "0", "--web-root", "/nonexistent"] + access,
                          stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     line = p.stdout.readline()
     if "serving" not in line:
         p.kill()
         fail(f"quadlab did not start: {line!r}")
-    return p, int(line.rsplit(":", 1)[1].strip("/\n"))
+    return p, int(line.split("?")[0].rsplit(":", 1)[1].strip("/\n"))
 
 
 def start_nginx(nginx, conf_path, upstream_port, tmp):
@@ -143,6 +153,22 @@ def check_rest(port, direct):
     expect(s == 200 and "openapi" in json.loads(b), f"openapi: {s}")
 
 
+def check_access(port):
+    error_of(*request(port, "GET", "/api/scenarios", headers={"Host": "evil.example"}), 403, "forbidden", "Host")
+    evil = {"Origin": "https://evil.example"}
+    error_of(*request(port, "POST", "/api/runs", {"horizon": 3}, headers=evil), 403, "forbidden", "Origin")
+    s, _, b = request(port, "POST", "/api/runs", {"horizon": 3}, headers={"Origin": f"http://127.0.0.1:{port}"})
+    expect(s == 200, f"a POST from the proxy's own origin: {s} {b[:200]!r}")
+    if not TOKEN:
+        return
+    error_of(*request(port, "GET", "/api/scenarios", token=False), 401, "unauthorized", "Authorization")
+    s, h, _ = request(port, "GET", f"/?token={TOKEN}", token=False)
+    cookie = h.get("set-cookie", "")
+    expect(s == 303 and h.get("location") == "/" and "HttpOnly" in cookie, f"login: {s} {h}")
+    s, _, b = request(port, "GET", "/api/scenarios", headers={"Cookie": cookie.split(";")[0]}, token=False)
+    expect(s == 200, f"with the login's cookie: {s} {b[:200]!r}")
+
+
 def check_errors(port):
     error_of(*request(port, "POST", "/api/runs", {"controller": {"R": [1, 0]}}), 422, "invalid_field", "controller.R[1]")
     error_of(*request(port, "POST", "/api/runs", '{"horizon": 3,'), 400, "bad_json", None)
@@ -162,7 +188,8 @@ def check_stream(port):
     sid = json.loads(b)["id"]
     sock = socket.create_connection(("127.0.0.1", port), timeout=5)
     t0 = time.monotonic()
-    sock.sendall(f"GET /api/sessions/{sid}/events HTTP/1.1\r\nHost: test\r\nAccept: text/event-stream\r\n\r\n".encode())
+    auth = f"Authorization: Bearer {TOKEN}\r\n" if TOKEN else ""
+    sock.sendall(f"GET /api/sessions/{sid}/events HTTP/1.1\r\nHost: 127.0.0.1\r\n{auth}Accept: text/event-stream\r\n\r\n".encode())
     buf = b""
     arrivals = []  # times of the reads that brought at least one new frame
     frames = 0
@@ -213,7 +240,10 @@ def main():
     ap.add_argument("binary")
     ap.add_argument("--conf", default=os.path.join(ROOT, "scripts", "nginx", "quadlab.conf"))
     ap.add_argument("--nginx", default=shutil.which("nginx") or "/usr/sbin/nginx")
+    ap.add_argument("--token", action="store_true", help="serve with a token; every request carries it")
     args = ap.parse_args()
+    global TOKEN
+    TOKEN = "nginx-test-token-5f3a" if args.token else None
     expect(os.path.exists(args.nginx), f"no nginx at {args.nginx} (apt-get install nginx; scripts/setup.sh does)")
 
     server, upstream = start_server(args.binary)
@@ -221,11 +251,12 @@ def main():
     nginx = None
     try:
         nginx, port = start_nginx(args.nginx, args.conf, upstream, tmp)
+        check_access(port)
         check_rest(port, upstream)
         check_errors(port)
         frames, first, reads, gap, close_s = check_stream(port)
         expect(server.poll() is None, "quadlab exited")
-        print(f"proxy test: ok: nginx on :{port} -> quadlab on :{upstream}; REST and errors pass through; "
+        print(f"proxy test: ok{' (with a token)' if TOKEN else ''}: nginx on :{port} -> quadlab on :{upstream}; REST and errors pass through; "
               f"stream: first frame after {first * 1000:.0f} ms, {frames} frames in {reads} reads over 1.5 s "
               f"(largest gap {gap * 1000:.0f} ms), closed {close_s * 1000:.0f} ms after DELETE")
         return 0
