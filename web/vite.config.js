@@ -5,7 +5,8 @@ export default defineConfig({
   // .br and .gz beside every text asset, made once here: the server sends them as they are
   // (Content-Encoding) instead of compressing three.js on every request.
   plugins: [compression({ algorithms: ['gzip', 'brotliCompress'], logLevel: 'silent' })],
-  // `vite` (dev) forwards the API to a locally running `quadlab serve --port 8080`.
+  // `vite` (dev) forwards the API to a locally running `quadlab serve --port 8080 --allow-host
+  // localhost:5173`: the requests keep the dev server's Host and Origin, which quadlab must know.
   server: { proxy: { '/api': 'http://127.0.0.1:8080' } },
   build: {
     outDir: 'dist',
