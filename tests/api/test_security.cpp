@@ -5,11 +5,13 @@
 //  4. A credential: the token, by header and by the cookie /?token= sets.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <regex>
 #include <string>
 #include <vector>
 
 #include "raw_http.hpp"
+#include "raw_socket.hpp"
 #include "server_fixture.hpp"
 #include "session_helpers.hpp"
 
@@ -114,11 +116,12 @@ TEST_F(ServerTest, AForeignOriginCannotChangeOrDeleteASession) {
 // Browsers apply no CORS to WebSockets, so every upgrade's Origin is checked.
 TEST_F(ServerTest, AWebSocketUpgradeFromAForeignOriginIsRefused) {
   const std::string id = create_session(cli_)["id"];
-  const RawResponse res = raw_request(server_.port(),
-                                      "GET " + session_path(id) + "/events HTTP/1.1\r\nHost: " + own_host(server_) +
-                                          "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nOrigin: https://evil.example\r\n\r\n");
-  EXPECT_EQ(res.status, 403) << res.head;
-  EXPECT_NE(res.body.find("\"field\":\"Origin\""), std::string::npos) << res.body;
+  RawSocket s(server_.port());
+  ASSERT_TRUE(s.send("GET " + session_path(id) + "/events HTTP/1.1\r\nHost: " + own_host(server_) + "\r\n" + test_auth() +
+                     "Upgrade: websocket\r\nConnection: Upgrade\r\nOrigin: https://evil.example\r\n\r\n"));
+  s.read_until("\"}}", std::chrono::seconds(5));  // the end of an error body (a stream would never end)
+  EXPECT_EQ(s.status(), 403) << s.received().substr(0, 300);
+  EXPECT_NE(s.received().find("\"field\":\"Origin\""), std::string::npos) << s.received().substr(0, 300);
 }
 
 // --- 3. Ids --------------------------------------------------------------------------------------

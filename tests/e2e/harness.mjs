@@ -69,14 +69,15 @@ function freePort() {
 
 export const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
 
-/** Starts `quadlab serve` and waits for GET /api/health. Returns {url, stop(), output()}. */
-export async function startServer() {
+/** Starts `quadlab serve` and waits for GET /api/health. Returns {url, stop(), output()}.
+ *  allowHosts: further names for --allow-host (a relay on another port is one, as nginx is). */
+export async function startServer({ allowHosts = [] } = {}) {
   for (const [what, file] of [['server binary (set QUADLAB_BIN)', BIN], ['web build (cd web && npm run build)', path.join(WEB_ROOT, 'index.html')]]) {
     if (!fs.existsSync(file)) throw new Error(`missing ${what}: ${file}`);
   }
   const port = await freePort();
   const url = `http://127.0.0.1:${port}`;
-  const access = TOKEN ? ['--token', TOKEN] : [];
+  const access = [...(TOKEN ? ['--token', TOKEN] : []), ...allowHosts.flatMap((h) => ['--allow-host', h])];
   const proc = spawn(BIN, ['serve', '--host', '127.0.0.1', '--port', String(port), '--web-root', WEB_ROOT, ...access], {
     stdio: ['ignore', 'pipe', 'pipe'],
   });
@@ -252,10 +253,10 @@ export const screenshotPath = (name) => path.join(OUTPUT, `${name}.png`);
 
 /** Starts the server and the browser before a test file's tests and stops both after them:
  *  `const env = useServerAndBrowser();`, then `env.server.url`, `env.browser.context` in tests. */
-export function useServerAndBrowser() {
+export function useServerAndBrowser(serverOptions = {}) {
   const env = {};
   before(async () => {
-    env.server = await startServer();
+    env.server = await startServer(serverOptions);
     env.browser = await launchBrowser();
   });
   after(async () => {

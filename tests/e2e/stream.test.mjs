@@ -8,7 +8,8 @@ import {
 } from './harness.mjs';
 import { serverSteps, watchEventSources } from './wire.mjs';
 
-const env = useServerAndBrowser();
+// The relay below serves the page from another port of 127.0.0.1, a proxy the server must be told of.
+const env = useServerAndBrowser({ allowHosts: ['127.0.0.1'] });
 
 /** A fresh tab per test, its event streams watched from the first message. */
 const withPage = (hash, body, { base = env.server.url, expectedErrors } = {}) =>
