@@ -153,7 +153,8 @@ bool AccessGuard::has_token(const httplib::Request& req) const {
   const std::string authorization = req.get_header_value("Authorization");
   if (lower(authorization.substr(0, 7)) == "bearer ") return same_secret(trimmed(std::string_view(authorization).substr(7)), config_.token);
   if (is_login(req)) return same_secret(req.get_param_value("token"), config_.token);
-  const auto cookie = cookie_value(req.get_header_value("Cookie"), kTokenCookie);
+  const std::string cookies = req.get_header_value("Cookie");  // cookie_value points into it
+  const auto cookie = cookie_value(cookies, kTokenCookie);
   return cookie && same_secret(*cookie, config_.token);
 }
 

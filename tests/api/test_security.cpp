@@ -196,6 +196,9 @@ TEST_F(TokenTest, TheLinkSetsACookieAndTakesTheTokenOutOfTheAddress) {
   const auto created = cli_.Post("/api/sessions", jar, "{}", "application/json");
   ASSERT_TRUE(created);
   EXPECT_EQ(created->status, 201) << created->body;
+  const auto alone = cli_.Get("/api/scenarios", {{"Cookie", pair}});  // the browser's usual header: one cookie
+  ASSERT_TRUE(alone);
+  EXPECT_EQ(alone->status, 200);
   expect_error(cli_.Get("/api/scenarios", {{"Cookie", "quadlab_token=nope"}}), 401, "unauthorized", "Authorization");
 }
 
