@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Every test: set up, build, then the C++ suites (core, API) under ctest and the browser tests in
-# headless Chromium against the real server.
+# headless Chromium against the real server; the API, nginx and browser suites once more with a
+# token.
 #   scripts/test.sh                              everything (what CI runs)
 #   scripts/test.sh --sanitize address,undefined  the C++ suites under ASan + UBSan (build-asan/)
 #   scripts/test.sh --sanitize thread             the session and API suites under TSan (build-tsan/; what CI runs)
@@ -79,3 +80,9 @@ scripts/build.sh -DQUADLAB_BUILD_TESTS=ON -DQUADLAB_BUILD_BENCH=OFF
 python3 tests/proxy/test_nginx.py build/server/quadlab
 (cd web && npm run test:unit --silent)
 (cd web && QUADLAB_BIN="$PWD/../build/server/quadlab" npm run test:e2e --silent)
+# Again against servers that require a token (issue 25): the API suite (2 shards side by side),
+# nginx in front, and the browser, which logs in through the /?token= link.
+token="test-token-$(od -An -N8 -tx1 /dev/urandom | tr -d ' \n')"
+QUADLAB_TEST_TOKEN="$token" parallel_suite build/tests/api/quadlab_api_tests 2 shard
+python3 tests/proxy/test_nginx.py build/server/quadlab --token
+(cd web && QUADLAB_E2E_TOKEN="$token" QUADLAB_BIN="$PWD/../build/server/quadlab" npm run test:e2e --silent)
