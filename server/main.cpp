@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
+#include "parse_error.hpp"
 #include "version.hpp"
 
 int main(int argc, char** argv) {
@@ -21,7 +22,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--format", run.format, "json or csv")->capture_default_str();
   run_cmd->add_flag("--disturbance", run.disturbance, "Turn the random pushes on");
   CLI::Option* seed_opt =
-      run_cmd->add_option("--seed", seed, "Seed of the pushes (disturbance.seed)")->check(CLI::NonNegativeNumber);
+      run_cmd->add_option("--seed", seed, "Seed of the pushes (disturbance.seed), in [0, 2^64)")->check(seed_validator());
 
   app.add_subcommand("scenarios", "Print every scenario's default spec (as GET /api/scenarios)");
 
@@ -49,8 +50,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << parse_error_line(e) << '\n';
+    return kExitBadInput;
   }
   if (*run_cmd) {
     if (*seed_opt) run.seed = seed;

@@ -49,10 +49,34 @@ TEST(Cli, UnknownScenarioAndBadFlagsFail) {
   expect_one_line_error(cli("run hover --spec -", "{not json"), "--spec");
   EXPECT_NE(cli("run").exit_code, 0);
   EXPECT_NE(cli("fly hover").exit_code, 0);
-  EXPECT_NE(cli("run hover --seed -3").exit_code, 0);
   // serve checks its rows folder before it listens (a sweep would fail only later).
   expect_one_line_error(cli("serve --port 0 --sweep-dir /nonexistent/rows"), "--sweep-dir");
   expect_one_line_error(cli("serve --port 0 --sweep-dir " + std::string(QUADLAB_CLI_PATH)), "--sweep-dir");
+}
+
+// Option-parser errors read as the commands' own (issue 29): one line naming the option, exit 2,
+// never CLI11's second line, and --seed's range as documented, [0, 2^64), not DBL_MAX in full.
+TEST(Cli, ParserErrorsAreOneLineNamingTheOption) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"run hover --seed -1", "--seed"},
+      {"run hover --seed 18446744073709551616", "--seed"},
+      {"run hover --seed 1.5", "--seed"},
+      {"run hover --seed seven", "--seed"},
+      {"run hover --colour red", "--colour"},
+      {"run", "scenario"},
+      {"", "command"},
+      {"serve --port 70000", "--port"},
+      {"serve --port http", "--port"},
+      {"sweep --jobs many x.json", "--jobs"},
+      {"compare", "file"},
+  };
+  for (const auto& [args, option] : cases) {
+    SCOPED_TRACE(args);
+    const CliResult r = cli(args);
+    expect_one_line_error(r, option);
+    EXPECT_LT(r.err.size(), 160u) << r.err;
+  }
+  EXPECT_EQ(cli("run hover --disturbance --seed 18446744073709551615 --spec -", R"({"horizon": 3})").exit_code, 0);
 }
 
 TEST(Cli, SpecFileMergesOverTheScenarioAndFlagsOverBoth) {
