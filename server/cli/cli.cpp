@@ -51,11 +51,22 @@ json read_json_file(const std::string& path, const std::string& option) {
 
 namespace {
 
+// The positional scenario is the one flown: a spec file naming another is a conflict, not an
+// override (the file would otherwise win silently).
+void check_same_scenario(const RunOptions& o, const json& file) {
+  const auto it = file.is_object() ? file.find("scenario") : file.end();
+  if (it == file.end() || (it->is_string() && it->get<std::string>() == o.scenario)) return;
+  throw invalid_field("scenario", "--spec names " + it->dump() + " but the command line " + o.scenario +
+                                      "; drop one (or make them the same)");
+}
+
 // Scenario defaults, then the spec file, then the flags: each merge is validated.
 Spec resolve(const RunOptions& o) {
   const auto base = scenario_spec(o.scenario);
   if (!base) return spec_from_json({{"scenario", o.scenario}});  // throws, naming "scenario"
-  Spec spec = merge_spec(*base, read_json_file(o.spec_path));
+  const json file = read_json_file(o.spec_path);
+  check_same_scenario(o, file);
+  Spec spec = merge_spec(*base, file);
   json flags = json::object();
   if (o.disturbance) flags["disturbance"]["enabled"] = true;
   if (o.seed) flags["disturbance"]["seed"] = *o.seed;
@@ -68,6 +79,8 @@ int run_command(const RunOptions& o, std::ostream& out, std::ostream& err) {
   return exit_code_of(err, [&] {
     if (o.format != "json" && o.format != "csv") throw invalid_field("--format", "must be json or csv");
     const Spec spec = resolve(o);
+    if (o.seed && !spec.disturbance.enabled)  // a seed alone changes nothing: say so, and fly
+      err << "warning: --seed: the pushes are off, so the seed has no effect (add --disturbance)\n";
     const RunResult result = run(spec);
     if (o.format == "csv")
       out << result_to_csv(result);

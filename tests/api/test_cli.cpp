@@ -79,6 +79,27 @@ TEST(Cli, ParserErrorsAreOneLineNamingTheOption) {
   EXPECT_EQ(cli("run hover --disturbance --seed 18446744073709551615 --spec -", R"({"horizon": 3})").exit_code, 0);
 }
 
+// A seed without pushes flies as asked, with a warning that it changes nothing.
+TEST(Cli, SeedWithoutPushesWarnsOnStderr) {
+  const std::string short_run = R"({"horizon": 3})";
+  const CliResult alone = cli("run hover --seed 7 --spec -", short_run);
+  EXPECT_EQ(alone.exit_code, 0) << alone.err;
+  EXPECT_EQ(alone.err.rfind("warning: --seed: ", 0), 0u) << alone.err;
+  EXPECT_EQ(std::count(alone.err.begin(), alone.err.end(), '\n'), 1) << alone.err;
+  EXPECT_FALSE(json::parse(alone.out)["spec"]["disturbance"]["enabled"].get<bool>());
+  EXPECT_EQ(cli("run hover --seed 7 --disturbance --spec -", short_run).err, "");
+  EXPECT_EQ(cli("run hover --seed 7 --spec -", R"({"horizon": 3, "disturbance": {"enabled": true}})").err, "");
+}
+
+// The positional scenario is the one flown: a --spec naming another is refused, naming scenario.
+TEST(Cli, SpecNamingAnotherScenarioIsRefused) {
+  expect_one_line_error(cli("run hover --spec -", R"({"scenario": "flip"})"), "scenario");
+  expect_one_line_error(cli("run hover --spec -", R"({"scenario": 3})"), "scenario");
+  const CliResult same = cli("run circle --spec -", R"({"scenario": "circle", "horizon": 5})");
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  EXPECT_EQ(json::parse(same.out)["spec"]["scenario"], "circle");
+}
+
 TEST(Cli, SpecFileMergesOverTheScenarioAndFlagsOverBoth) {
   namespace fs = std::filesystem;
   const fs::path file = fs::temp_directory_path() / ("quadlab-spec-" + std::to_string(::getpid()) + ".json");
