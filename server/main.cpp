@@ -1,12 +1,26 @@
 // quadlab: run a scenario, a comparison or a sweep, print the scenarios, or serve the HTTP API and the web app.
 // Parsing only; the commands live in cli.cpp and serve.cpp.
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
 #include "cli.hpp"
 #include "parse_error.hpp"
 #include "version.hpp"
+
+namespace {
+
+// The options of `app` given on the command line, by their long names.
+std::vector<std::string> given_options(const CLI::App& app) {
+  std::vector<std::string> given;
+  for (const CLI::Option* o : app.get_options())
+    if (o->count() > 0 && !o->get_lnames().empty()) given.push_back("--" + o->get_lnames().front());
+  return given;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace quadlab::server;
@@ -28,10 +42,13 @@ int main(int argc, char** argv) {
 
   SweepOptions sweep;
   CLI::App* sweep_cmd = app.add_subcommand("sweep", "Run a Monte-Carlo sweep (FILE), or merge shards' rows (merge FILES...)");
-  sweep_cmd->add_option("args", sweep.args, "FILE, or: merge FILES...")->required();
+  sweep_cmd->add_option("file", sweep.args, "The sweep document ('-': stdin)");
   sweep_cmd->add_option("--jobs,-j", sweep.jobs, "Threads (0: the cores)")->capture_default_str()->check(CLI::Range(0, 1024));
   sweep_cmd->add_option("--shard", sweep.shard, "Run shard i of n (i/n, 0-based) of the runs");
   sweep_cmd->add_option("--out", sweep.out, "Write the rows here: JSON lines, or CSV if it ends in .csv");
+  std::vector<std::string> merge_files;
+  CLI::App* merge_cmd = sweep_cmd->add_subcommand("merge", "Print the aggregates of shards' rows (JSON lines, any order)");
+  merge_cmd->add_option("files", merge_files, "The shards' rows files (JSON lines, as sweep writes them)")->required();
 
   CompareOptions compare;
   CLI::App* compare_cmd = app.add_subcommand("compare", "Fly variants of a spec on the same pushes (FILE); print a table");
@@ -61,6 +78,7 @@ int main(int argc, char** argv) {
   if (*serve_cmd) return serve_command(serve);
   if (*compare_cmd) return compare_command(compare, std::cout, std::cerr);
   if (*sweep_cmd) {
+    if (*merge_cmd) return merge_command(merge_files, given_options(*sweep_cmd), std::cout, std::cerr);
     sweep.progress_terminal = stderr_is_terminal();
     return sweep_command(sweep, std::cout, std::cerr);
   }

@@ -27,16 +27,21 @@ int run_command(const RunOptions& options, std::ostream& out, std::ostream& err)
 int scenarios_command(std::ostream& out);
 
 struct SweepOptions {
-  std::vector<std::string> args;  // {FILE} or {"merge", FILES...}
+  std::vector<std::string> args;  // {FILE}: more is an error
   int jobs = 0;                   // threads; 0: the cores
   std::string shard;              // "i/n": runs [⌊iK/n⌋, ⌊(i+1)K/n⌋) of the K runs; empty: all
   std::string out;                // rows file: JSON lines, or CSV when it ends in .csv; empty: none
   bool progress_terminal = false; // a redrawn bar (stderr is a terminal) or plain lines
 };
 
-// quadlab sweep: the aggregates JSON on out, progress on err. quadlab sweep merge FILES...: the
-// aggregates of the rows in FILES (JSON lines), exactly as one run over all of them prints.
+// quadlab sweep: the aggregates JSON on out, progress on err.
 int sweep_command(const SweepOptions& options, std::ostream& out, std::ostream& err);
+
+// quadlab sweep merge FILES...: the aggregates of the rows in FILES (JSON lines), exactly as one
+// run over all of them prints. `sweep_options` are the options given to `sweep` itself (like
+// --out before `merge`): merge takes none of them, so any is an error naming it.
+int merge_command(const std::vector<std::string>& files, const std::vector<std::string>& sweep_options,
+                  std::ostream& out, std::ostream& err);
 bool stderr_is_terminal();
 
 struct CompareOptions {

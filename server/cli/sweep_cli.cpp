@@ -134,9 +134,17 @@ int merge_rows(const std::vector<std::string>& files, std::ostream& out) {
 int sweep_command(const SweepOptions& o, std::ostream& out, std::ostream& err) {
   return exit_code_of(err, [&] {
     if (o.args.empty()) throw invalid_field("FILE", "is required");
-    if (o.args[0] == "merge") return merge_rows({o.args.begin() + 1, o.args.end()}, out);
     if (o.args.size() > 1) throw invalid_field("FILE", "one sweep file (or: sweep merge FILES...)");
     return run_sweep_file(o, out, err);
+  });
+}
+
+int merge_command(const std::vector<std::string>& files, const std::vector<std::string>& sweep_options,
+                  std::ostream& out, std::ostream& err) {
+  return exit_code_of(err, [&] {
+    if (!sweep_options.empty())
+      throw invalid_field(sweep_options.front(), "sweep merge takes no options of sweep (it prints the aggregates on standard output)");
+    return merge_rows(files, out);
   });
 }
 

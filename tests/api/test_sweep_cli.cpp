@@ -200,3 +200,37 @@ TEST_F(SweepCli, MergeRefusesARowGivenTwiceAndRowsThatAreNotRows) {
 }
 
 }  // namespace
+
+namespace {
+
+// merge is a subcommand of its own (issue 29): its --help shows its options, not sweep's, and
+// sweep's options are refused by name instead of ignored, given after merge or before it.
+TEST_F(SweepCli, MergeHasItsOwnOptionsAndRefusesSweeps) {
+  const fs::path sweep = write("sweep.json", R"({"base": {"horizon": 20}, "seeds": 2})");
+  const std::string rows = file("rows.jsonl").string();
+  ASSERT_EQ(cli("sweep " + sweep.string() + " --out " + rows).exit_code, 0);
+
+  const CliResult help = cli("sweep merge --help");
+  EXPECT_EQ(help.exit_code, 0) << help.err;
+  EXPECT_NE(help.out.find("merge"), std::string::npos) << help.out;
+  EXPECT_EQ(help.out.find("--shard"), std::string::npos) << help.out;
+  EXPECT_EQ(help.out.find("--out"), std::string::npos) << help.out;
+
+  for (const std::string& args : {"sweep merge " + rows + " --out " + file("x").string(),
+                                  "sweep --out " + file("x").string() + " merge " + rows,
+                                  "sweep --shard 0/2 merge " + rows}) {
+    SCOPED_TRACE(args);
+    const CliResult r = cli(args);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_EQ(r.err.rfind("error: --", 0), 0u) << r.err;
+    EXPECT_TRUE(r.err.find("--out") != std::string::npos || r.err.find("--shard") != std::string::npos) << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+    EXPECT_FALSE(fs::exists(file("x")));
+  }
+  const CliResult none = cli("sweep merge");
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_EQ(none.err.rfind("error: files: ", 0), 0u) << none.err;
+}
+
+}  // namespace
