@@ -1,5 +1,6 @@
 // The error shape for what is not a validation error: unknown routes, wrong methods, bodies that
 // are too large (chunked too), not JSON, or not valid JSON. The server stays up after each.
+#include <fstream>
 #include <future>
 #include <iostream>
 
@@ -165,6 +166,50 @@ TEST_F(ServerTest, ChunkedBodiesOnUnboundedRoutesAre411) {
                                                             "Transfer-Encoding: chunked\r\n\r\n2\r\n{}\r\n0\r\n\r\n");
     EXPECT_EQ(res.status, 411) << route.method << " " << path;
     EXPECT_NE(res.body.find("length_required"), std::string::npos) << res.body;
+  }
+}
+
+// A chunked body in 3 chunks (so a reader that took only the first would see bad JSON).
+std::string chunked_request(const std::string& path, const std::string& body) {
+  std::string request = "POST " + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+                        "Content-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n";
+  const std::size_t third = body.size() / 3 + 1;
+  for (std::size_t at = 0; at < body.size(); at += third) {
+    const std::string piece = body.substr(at, third);
+    char size[32];
+    std::snprintf(size, sizeof size, "%zx\r\n", piece.size());
+    request += size + piece + "\r\n";
+  }
+  return request + "0\r\n\r\n";
+}
+
+// compare is a bounded-body route (a comparison document is as big as a spec, and more): a chunked
+// body is read under the 1 MiB limit, as for runs, not refused with 411 (issue 29).
+TEST_F(ServerTest, CompareReadsAChunkedBody) {
+  const std::string body = R"({"base": {"horizon": 20}, "variants": [{"name": "LQR", "patch": {}},)"
+                           R"( {"name": "iLQR", "patch": {"controller": {"type": "ilqr"}}}]})";
+  const RawResponse res = raw_request(server_.port(), chunked_request("/api/compare", body));
+  ASSERT_EQ(res.status, 200) << res.body;
+  const json answer = json::parse(res.body);
+  ASSERT_EQ(answer["table"].size(), 2u);
+  EXPECT_EQ(answer["table"][1]["name"], "iLQR");
+}
+
+// docs/API.md names the routes that read chunked bodies; they are the table's bounded routes.
+TEST(ApiDoc, ChunkedBodyRoutesAreTheBoundedOnes) {
+  std::ifstream file(QUADLAB_API_DOC);
+  const std::string api_md((std::istreambuf_iterator<char>(file)), std::istreambuf_iterator<char>());
+  const std::size_t from = api_md.find("Bodies are limited to 1 MiB.");
+  const std::size_t to = api_md.find("read chunked", from);
+  ASSERT_NE(to, std::string::npos) << "docs/API.md: no \"Bodies are limited ... read chunked\" sentence";
+  const std::string sentence = api_md.substr(from, to - from);
+  for (const server::Route& route : server::api_routes()) {
+    if (route.request.empty()) continue;
+    std::string path(route.path);
+    path.push_back('`');
+    const bool listed = sentence.find(std::string(1, '`').append(path)) != std::string::npos ||
+                        sentence.find(std::string("`POST ").append(path)) != std::string::npos;
+    EXPECT_EQ(listed, route.bounded_body) << route.method << " " << route.path << " in: " << sentence;
   }
 }
 

@@ -119,6 +119,7 @@ TEST(Sweeps, RowsAndAggregatesEqualTheSameSweepRunInProcess) {
 
   EXPECT_EQ(view["done"], 24);
   EXPECT_EQ(view["total"], 24);
+  EXPECT_FALSE(view.contains("error")) << "error is a failed sweep's only (docs/API.md)";
   EXPECT_EQ(view["aggregates"]["runs"], want["runs"]);
   ASSERT_EQ(view["aggregates"]["cells"].size(), want["cells"].size());
   for (std::size_t c = 0; c < want["cells"].size(); ++c) {
