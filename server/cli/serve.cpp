@@ -59,7 +59,8 @@ int serve_command(const ServeOptions& o) {
     return 1;
   }
   if (!std::filesystem::is_directory(o.web_root))
-    std::fprintf(stderr, "note: no web app at %s (the API works; build it with: cd web && npm run build)\n",
+    std::fprintf(stderr, "note: no web app at %s, relative to the working folder (the API works; build it with: "
+                 "cd web && npm ci && npm run build)\n",
                  o.web_root.c_str());
 
   std::atomic<bool> done{false};
