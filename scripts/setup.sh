@@ -9,6 +9,7 @@ packages=(build-essential cmake ninja-build pkg-config libeigen3-dev nlohmann-js
           libbenchmark-dev chromium
           clang-14 libclang-rt-14-dev  # the ASan/UBSan build and the libFuzzer targets (scripts/fuzz.sh)
           nginx python3                # the reverse-proxy test (tests/proxy; its service is not used), the soak
+          curl jq                      # the README's examples (tests/readme)
           slurm-wlm munge)             # the one-node Slurm test of sweeps (tests/slurm; no service is enabled)
 command -v node >/dev/null 2>&1 || packages+=(nodejs npm)
 

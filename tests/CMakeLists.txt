@@ -34,6 +34,14 @@ if(QUADLAB_BUILD_SERVER)
     add_test(NAME response_memory COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/load/response_memory.py $<TARGET_FILE:quadlab>)
     set_tests_properties(response_memory PROPERTIES TIMEOUT 180 RUN_SERIAL TRUE)
   endif()
+  # The README's console examples, run against this build and compared (issue 29; masks named in
+  # the script). They print full doubles from an x86-64-v3 build, whose last digits another
+  # instruction set may change, so other builds (sanitized ones are baseline) do not run them.
+  if(QUADLAB_MARCH STREQUAL "x86-64-v3" AND NOT QUADLAB_SANITIZE)
+    add_test(NAME readme_examples COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/readme/readme_examples.py
+             $<TARGET_FILE:quadlab> ${PROJECT_SOURCE_DIR}/README.md)
+    set_tests_properties(readme_examples PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)  # live sessions' timing
+  endif()
   add_test(NAME server_layers COMMAND ${CMAKE_COMMAND} -DSERVER=${PROJECT_SOURCE_DIR}/server
            -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
 endif()
