@@ -58,10 +58,11 @@ int serve_command(const ServeOptions& o) {
     std::fprintf(stderr, "error: --port: cannot listen on %s:%d\n", o.host.c_str(), o.port);
     return 1;
   }
-  if (!std::filesystem::is_directory(o.web_root))
-    std::fprintf(stderr, "note: no web app at %s, relative to the working folder (the API works; build it with: "
-                 "cd web && npm ci && npm run build)\n",
-                 o.web_root.c_str());
+  if (!std::filesystem::is_directory(o.web_root)) {
+    const bool relative = std::filesystem::path(o.web_root).is_relative();
+    std::fprintf(stderr, "note: no web app at %s%s (the API works; build it with: cd web && npm ci && npm run build)\n",
+                 o.web_root.c_str(), relative ? " (relative to the working folder)" : "");
+  }
 
   std::atomic<bool> done{false};
   std::thread waiter([&] {

@@ -58,6 +58,13 @@ bool has_precompressed(const fs::path& file) {
 // browser may keep them for good. index.html (which names them) is asked for again each time.
 bool hashed_asset(std::string_view url_path) { return url_path.rfind("/assets/", 0) == 0; }
 
+// What `/` answers without a web app: where it was looked for (a relative root is taken from the
+// server's working folder), and how to build one.
+std::string no_web_app(const fs::path& root) {
+  return "no web app at " + root.string() + (root.is_relative() ? " (relative to the working folder)" : "") +
+         ": build it (cd web && npm ci && npm run build) or pass --web-root";
+}
+
 }  // namespace
 
 bool accepts_coding(std::string_view accept_encoding, std::string_view coding) {
@@ -135,9 +142,7 @@ void register_static_routes(httplib::Server& server, const std::string& web_root
   server.Get(R"(^(?!/api(/|$)).*)", [root = fs::path(web_root)](const httplib::Request& req, httplib::Response& res) {
     std::error_code ec;
     if (!fs::is_directory(root, ec))
-      return send_error(res, ApiError(404, ErrorCode::not_found,
-                                      "no web app at " + root.string() +
-                                          ": build it (cd web && npm run build) or pass --web-root"));
+      return send_error(res, ApiError(404, ErrorCode::not_found, no_web_app(root)));
     const auto file = resolve_static(root, req.path);
     const auto variant = file ? choose_variant(*file, req.get_header_value("Accept-Encoding")) : std::nullopt;
     if (!variant) return send_error(res, ApiError(404, ErrorCode::not_found, "no file " + req.path));

@@ -176,5 +176,20 @@ TEST(StaticFiles, AMissingWebRootGivesAHintAndTheApiStillWorks) {
   EXPECT_EQ(health->status, 200);
 }
 
+// --web-root is taken from the server's working folder (web/dist by default): the hint says so
+// for a relative root, not for an absolute one, and says to install the packages first (issue 29).
+TEST(StaticFiles, TheHintSaysARelativeWebRootIsTakenFromTheWorkingFolder) {
+  for (const char* root : {"no/such/web/dist", "/nonexistent/quadlab/web"}) {
+    SCOPED_TRACE(root);
+    auto config = TestServer::default_config();
+    config.web_root = root;
+    TestServer server(config);
+    httplib::Client cli = server.client();
+    const std::string message = body_json(cli.Get("/"))["error"]["message"];
+    EXPECT_EQ(message.find("relative to the working folder") != std::string::npos, root[0] != '/') << message;
+    EXPECT_NE(message.find("npm ci && npm run build"), std::string::npos) << message;
+  }
+}
+
 }  // namespace
 }  // namespace quadlab::test
