@@ -209,6 +209,22 @@ TEST(HardeningStreams, PerSessionCap) {
 }
 
 // Past the connection cap a new connection is answered 503 and closed at once.
+// The cap in all, as docs/API.md "Limits" gives it: the App runs max(threads, max sessions + 16)
+// workers and keeps 16 from streams, so it is max(threads − 16, max sessions) (issue 29: with
+// --threads 10, 32 streams, not none).
+TEST(HardeningStreams, TotalCapIsThreadsLess16ButAtLeastTheSessionLimit) {
+  const struct {
+    int threads, sessions, cap;
+  } cases[] = {{64, 32, 48}, {10, 32, 32}, {20, 4, 4}, {100, 10, 84}};
+  for (const auto& c : cases) {
+    auto config = TestServer::default_config();
+    config.threads = c.threads;
+    config.sessions.max_sessions = static_cast<std::size_t>(c.sessions);
+    server::App app(config);
+    EXPECT_EQ(app.streams().max_total(), c.cap) << c.threads << " threads, " << c.sessions << " sessions";
+  }
+}
+
 TEST(HardeningConnections, OpenConnectionsAreCapped) {
   auto config = TestServer::default_config();
   config.connections.max_connections = 8;
