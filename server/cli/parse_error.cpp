@@ -10,10 +10,11 @@ namespace quadlab::server {
 
 namespace {
 
-// CLI11 2.x's messages that do not begin with "<name>: ", and where the name sits in them.
+// CLI11 2.x's messages that do not begin with "<name>: ": its errors carry no field, so the name
+// is read from where each message puts it.
 struct Pattern {
   std::regex re;
-  const char* format;  // $1 the option, $2 what about it
+  const char* format;  // the line after "error: ", "<name>: <message>", from re's groups
 };
 
 const std::vector<Pattern>& patterns() {
@@ -21,7 +22,8 @@ const std::vector<Pattern>& patterns() {
       {std::regex("^Could not convert: (\\S+) = (.*)$"), "$1: not a valid value: $2"},
       {std::regex("^The value (.*) is not an allowed value for (\\S+)$"), "$2: not an allowed value: $1"},
       {std::regex("^(\\S+) is required$"), "$1: is required"},
-      {std::regex("^(A subcommand|Requires at least 1 subcommands?).*$"), "command: is required (run, scenarios, compare, sweep or serve)"},
+      {std::regex("^(A subcommand|Requires at least 1 subcommands?).*$"),
+       "command: is required (run, scenarios, compare, sweep or serve)"},
       {std::regex("^Expected (?:exactly|at least) (\\d+) arguments? to (\\S+), got (\\d+)$"),
        "$2: needs $1 value(s), got $3"},
       {std::regex("^(\\S+) requires (.*)$"), "$1: requires $2"},

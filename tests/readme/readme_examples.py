@@ -131,8 +131,12 @@ class Shell:
             self.proc.kill()
 
 
+# The README's `quadlab serve`, on a free port: the options the examples assume of their server.
+SERVE = ["serve", "--port", "0"]
+
+
 def start_server(quadlab, cwd):
-    server = subprocess.Popen([quadlab, "serve", "--port", "0"], cwd=cwd, stdout=subprocess.PIPE,
+    server = subprocess.Popen([quadlab] + SERVE, cwd=cwd, stdout=subprocess.PIPE,
                               stderr=subprocess.DEVNULL, text=True)
     first = server.stdout.readline()
     match = re.match(r"quadlab serving http://127\.0\.0\.1:(\d+)/", first)
