@@ -4,7 +4,7 @@
 import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { clickButton, controller, debug, inTab, useServerAndBrowser } from './harness.mjs';
-import { inside } from '../../web/src/view_fit.js';
+import { inside } from '../../web/src/scene/view_fit.js';
 
 const env = useServerAndBrowser();
 const withPage = (hash, body, options = {}) => inTab(env.browser, `${env.server.url}/${hash}`, body, options);

@@ -3,7 +3,7 @@ import assert from 'node:assert/strict';
 import { test } from 'node:test';
 import {
   createApp, patchAccepted, planArrived, planRendered, runArrived, solverProgress, specEdited, starting,
-} from '../../web/src/app.js';
+} from '../../web/src/live/app.js';
 import { deepFreeze } from './freeze.mjs';
 
 const plan = (revision, status = 'converged') => ({

@@ -1,7 +1,7 @@
 // The camera box for the scenarios' own geometry (from `quadlab scenarios`), worked by hand.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { specBounds } from '../../web/src/bounds.js';
+import { specBounds } from '../../web/src/scene/bounds.js';
 
 const zero = [0, 0, 0, 0, 0, 0];
 const at = (x, y) => [x, 0, y, 0, 0, 0];
@@ -30,7 +30,7 @@ test('a setpoint below-right of the start: x from the start, y from the target',
 });
 
 test('a saved run: the box of every flown position, non-finite ones (null) left out', async () => {
-  const { runBounds } = await import('../../web/src/bounds.js');
+  const { runBounds } = await import('../../web/src/scene/bounds.js');
   const log = { z: [[0, 1.5, null, 3], [], [0, 3, 2, null]] };
   assert.deepEqual(runBounds(log), [0, 0, 3, 3]);
   assert.deepEqual(runBounds({ z: [[null], [], [null]] }), [-1, -1, 1, 1], 'nothing finite: a 2 m box');

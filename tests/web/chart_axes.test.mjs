@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { costNote, fixedTicks, replanRange } from '../../web/src/chart_axes.js';
+import { costNote, fixedTicks, replanRange } from '../../web/src/charts/chart_axes.js';
 
 test('ticks keep their leading zero and the decimals their step needs', () => {
   assert.deepEqual(fixedTicks([0, 0.025, 0.05, 0.075]), ['0.000', '0.025', '0.050', '0.075']);

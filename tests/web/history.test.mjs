@@ -2,7 +2,7 @@
 // iLQR worked by hand.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { MAX_REPLANS, addIteration, addSolve, costOfPlan, emptyCost, emptySolves } from '../../web/src/history.js';
+import { MAX_REPLANS, addIteration, addSolve, costOfPlan, emptyCost, emptySolves } from '../../web/src/live/history.js';
 import { deepFreeze } from './freeze.mjs';
 
 const plan = (revision, cost, solveMs, iterations = 3) => deepFreeze({ revision, solver: { cost, solve_ms: solveMs, iterations } });

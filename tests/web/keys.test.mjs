@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { keyCommand, typing } from '../../web/src/keys.js';
+import { keyCommand, typing } from '../../web/src/live/keys.js';
 
 const key = (k, extra = {}) => ({ key: k, target: { tagName: 'BODY' }, ...extra });
 
@@ -31,7 +31,7 @@ test('no shortcut while typing in a field or with a modifier (ctrl+r reloads)', 
 });
 
 test('while replaying: space plays or pauses, ← and → step; typing and modifiers are left alone', async () => {
-  const { replayKey } = await import('../../web/src/keys.js');
+  const { replayKey } = await import('../../web/src/live/keys.js');
   assert.equal(replayKey(key(' ')), 'toggle');
   assert.equal(replayKey(key(' ', { repeat: true })), null);
   assert.equal(replayKey(key('ArrowRight')), 'forward');

@@ -1,7 +1,7 @@
 // Edit-to-screen latency: both orders of "plan drawn" and "PATCH answered", timed by hand.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { editAnswered, emptyLatency, planDrawn } from '../../web/src/latency.js';
+import { editAnswered, emptyLatency, planDrawn } from '../../web/src/live/latency.js';
 
 test('edits answered before their plan is drawn are measured when it is', () => {
   let l = emptyLatency();

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { eigenText, sameGain } from '../../web/src/lqr_info.js';
+import { eigenText, sameGain } from '../../web/src/panel/lqr_info.js';
 
 test('conjugate pairs print once with ±; real eigenvalues print alone', () => {
   const eig = [[0.98, 0.03], [0.98, -0.03], [0.95, 0], [0.9, 0.1], [0.9, -0.1], [0.5, 0]];

@@ -2,9 +2,9 @@
 // steps up to the horizon, local storage's round trip, and a link's pins against the stored ones.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { MAX_PINS, PIN_COLOURS, addPin, fromStorage, matchLink, pinName, removePin, stepsOfRun, toLink, toStorage } from '../../web/src/pins.js';
-import { readUrlState, urlFor } from '../../web/src/url.js';
-import { RunLog } from '../../web/src/state.js';
+import { MAX_PINS, PIN_COLOURS, addPin, fromStorage, matchLink, pinName, removePin, stepsOfRun, toLink, toStorage } from '../../web/src/pins/pins.js';
+import { readUrlState, urlFor } from '../../web/src/live/url.js';
+import { RunLog } from '../../web/src/core/state.js';
 
 function logOf(steps) {
   const log = new RunLog();

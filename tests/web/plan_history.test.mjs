@@ -1,7 +1,7 @@
 // The plans a replay of the live run shows (web/src/plan_history.js), on hand-made plan events.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { MAX_PLANS, PlanHistory } from '../../web/src/plan_history.js';
+import { MAX_PLANS, PlanHistory } from '../../web/src/replay/plan_history.js';
 
 const plan = (revision, start_step) => ({ revision, start_step, z: [[revision, 0, start_step, 0, 0, 0]] });
 

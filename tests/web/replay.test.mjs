@@ -1,7 +1,7 @@
 // The timeline's state (web/src/replay.js) on a hand-made log of steps 10 ms apart.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { advanced, following, indexAtOrBefore, scrubbed, scrubbedToTime, toggled } from '../../web/src/replay.js';
+import { advanced, following, indexAtOrBefore, scrubbed, scrubbedToTime, toggled } from '../../web/src/replay/replay.js';
 
 const log = { t: [0, 0.01, 0.02, 0.03, 0.04], length: 5 };
 

@@ -1,7 +1,7 @@
 // The retry policy, against sequences and decisions worked out by hand from the comments it replaced.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { afterStartFailure, PATCH_RETRY_MS, reconnectDelay } from '../../web/src/retry.js';
+import { afterStartFailure, PATCH_RETRY_MS, reconnectDelay } from '../../web/src/core/retry.js';
 
 test('the stream reconnect back-off doubles from 0.5 s and stays at 4 s', () => {
   assert.deepEqual([0, 1, 2, 3, 4, 5, 9].map(reconnectDelay), [500, 1000, 2000, 4000, 4000, 4000, 4000]);

@@ -3,8 +3,8 @@
 // export of a server recording: the same CSV rows as the log it stands in for.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { RunLog } from '../../web/src/state.js';
-import { logOfRecording, toCsv } from '../../web/src/export.js';
+import { RunLog } from '../../web/src/core/state.js';
+import { logOfRecording, toCsv } from '../../web/src/replay/export.js';
 
 const step = (n, x = n / 10) => ({ n, t: n / 100, z: [x, 0, 1, 0, 0, 0], u: [4.9, 4.9], z_des: [0, 0, 1, 0, 0, 0] });
 const frame = (ns, x) => ({ steps: ns.map((n) => step(n, x?.(n))), dropped: 0 });

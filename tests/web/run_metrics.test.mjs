@@ -5,8 +5,8 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { runMetrics } from '../../web/src/run_metrics.js';
-import { logOfRun } from '../../web/src/saved_run.js';
+import { runMetrics } from '../../web/src/pins/run_metrics.js';
+import { logOfRun } from '../../web/src/replay/saved_run.js';
 
 const fixture = JSON.parse(fs.readFileSync(new URL('./fixtures/compare_short.json', import.meta.url)));
 

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { SETTLE_MS, measuredFactor, newSpeedWatch, runText, watchSpeed } from '../../web/src/run_text.js';
+import { SETTLE_MS, measuredFactor, newSpeedWatch, runText, watchSpeed } from '../../web/src/live/run_text.js';
 
 const run = (speed, rt, extra = {}) => ({ status: 'running', t: 1, step: 100, speed, realtime_factor: rt, ...extra });
 

@@ -1,7 +1,7 @@
 // Opening a saved run (web/src/saved_run.js): both shapes it comes in, and what is wrong with a bad file.
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { parseSavedRun } from '../../web/src/saved_run.js';
+import { parseSavedRun } from '../../web/src/replay/saved_run.js';
 
 const row6 = (x) => [x, 0, 2 * x, 0, 0, 0];
 // A POST /api/runs result: N+1 states, N controls.

@@ -2,10 +2,10 @@
 // drag makes, the push a click gives, and the plan path reusing its buffer.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { edgeArrow } from '../../web/src/offscreen.js';
-import { draggableTargets, targetPatch } from '../../web/src/target_drag.js';
-import { pushToward } from '../../web/src/scene_pointer.js';
-import { PlanPath } from '../../web/src/plan_path.js';
+import { edgeArrow } from '../../web/src/scene/offscreen.js';
+import { draggableTargets, targetPatch } from '../../web/src/scene/target_drag.js';
+import { pushToward } from '../../web/src/scene/scene_pointer.js';
+import { PlanPath } from '../../web/src/scene/plan_path.js';
 import { deepFreeze } from './freeze.mjs';
 
 const near = (a, b, tol = 1e-9) => Math.abs(a - b) <= tol;

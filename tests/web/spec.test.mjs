@@ -1,7 +1,7 @@
 // mergeSpec against the merge rule of docs/API.md: objects merge key by key, arrays and scalars replace.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { mergeSpec } from '../../web/src/spec.js';
+import { mergeSpec } from '../../web/src/core/spec.js';
 import { deepFreeze } from './freeze.mjs';
 
 const base = () => deepFreeze({

@@ -4,7 +4,7 @@ import { test } from 'node:test';
 import {
   INFINITE_COLOUR, autoLog, axesOf, cellAt, cellIndices, cellPatch, cellRows, cellValues, colourOf, defaultRange, domain, figure,
   histogram, matrix, palette, parsePath, progressText, runOverrides, scaleOf, short, sizeOf, spaced, sweepDocument,
-} from '../../web/src/sweep_grid.js';
+} from '../../web/src/sweep/sweep_grid.js';
 import { deepFreeze } from './freeze.mjs';
 
 test('linear and log spacing, rounded to 4 significant digits; integers deduplicated', () => {

@@ -2,7 +2,7 @@
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import { test } from 'node:test';
-import { firstValue, hoverThrust, negativeThrust, negativeThrustText, thrustLines } from '../../web/src/thrust.js';
+import { firstValue, hoverThrust, negativeThrust, negativeThrustText, thrustLines } from '../../web/src/scene/thrust.js';
 
 const header = fs.readFileSync(new URL('../../include/quadlab/model.hpp', import.meta.url), 'utf8');
 const constant = (name) => Number(header.match(new RegExp(`double ${name} = ([0-9.]+);`))[1]);

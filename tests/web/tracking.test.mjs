@@ -1,7 +1,7 @@
 // The tracking words on the pill and the one "lost" notice per episode, worked by hand.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { lostMessage, newEpisode, trackingText, watchTracking } from '../../web/src/tracking.js';
+import { lostMessage, newEpisode, trackingText, watchTracking } from '../../web/src/live/tracking.js';
 import { deepFreeze } from './freeze.mjs';
 
 test('the pill says how far off the plan the vehicle is, and nothing for a server that does not say', () => {

@@ -1,7 +1,7 @@
 // Which scenario a link opens, for the scenario names a server offers.
 import assert from 'node:assert/strict';
 import { test } from 'node:test';
-import { linkedStart } from '../../web/src/url.js';
+import { linkedStart } from '../../web/src/live/url.js';
 
 const names = ['hover', 'circle', 'flip'];
 

@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { inside, planBounds, union } from '../../web/src/view_fit.js';
+import { inside, planBounds, union } from '../../web/src/scene/view_fit.js';
 
 test('a plan\'s box spans its x and y (state entries 0 and 2), skipping non-finite rows', () => {
   const z = [[0, 9, 1, 9, 0, 0], [3, 0, -2, 0, 0, 0], [NaN, 0, 50, 0, 0, 0], [-1, 0, 4, 0, 0, 0]];

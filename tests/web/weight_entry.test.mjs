@@ -1,6 +1,6 @@
 import { test } from 'node:test';
 import assert from 'node:assert/strict';
-import { parseWeight, weightText } from '../../web/src/weight_entry.js';
+import { parseWeight, weightText } from '../../web/src/panel/weight_entry.js';
 
 test('a typed weight keeps every digit, in plain or exponent notation', () => {
   assert.deepEqual(parseWeight('123.456', { allowZero: false }), { value: 123.456 });

@@ -2,33 +2,33 @@
 // the page state (app.js), the scene, the plots and the status bar; panel edits and dragged
 // targets → coalesced PATCHes; the timeline replays the run so far or a saved run (replay_view.js).
 import './style.css';
-import './sweep.css';
-import './view.css';
-import './pins.css';
-import * as api from './api.js';
+import './sweep/sweep.css';
+import './replay/timeline.css';
+import './pins/pins.css';
+import * as api from './core/api.js';
 import {
   createApp, patchAccepted, planArrived, planRendered, runArrived, solverProgress, specEdited, starting, withMetrics,
-} from './app.js';
-import { targetPatch } from './target_drag.js';
-import { Session } from './session.js';
-import { RunLog } from './state.js';
-import { mergeSpec } from './spec.js';
-import { negativeThrust, negativeThrustText, thrustLines } from './thrust.js';
-import { specBounds } from './bounds.js';
-import { inside, planBounds, union } from './view_fit.js';
-import { afterStartFailure } from './retry.js';
-import * as scene from './scene.js';
-import * as plots from './plots.js';
-import * as gui from './gui.js';
-import * as status from './status.js';
-import { copyLink, linkedStart, readUrlState, writeUrlState } from './url.js';
-import { exportRun } from './export.js';
-import * as sweepPanel from './sweep_panel.js';
-import { keyCommand, replayKey } from './keys.js';
-import * as replayView from './replay_view.js';
-import * as lqrInfo from './lqr_info.js';
-import * as pinView from './pin_view.js';
-import { PlanHistory } from './plan_history.js';
+} from './live/app.js';
+import { targetPatch } from './scene/target_drag.js';
+import { Session } from './live/session.js';
+import { RunLog } from './core/state.js';
+import { mergeSpec } from './core/spec.js';
+import { negativeThrust, negativeThrustText, thrustLines } from './scene/thrust.js';
+import { specBounds } from './scene/bounds.js';
+import { inside, planBounds, union } from './scene/view_fit.js';
+import { afterStartFailure } from './core/retry.js';
+import * as scene from './scene/scene.js';
+import * as plots from './charts/plots.js';
+import * as gui from './panel/gui.js';
+import * as status from './live/status.js';
+import { copyLink, linkedStart, readUrlState, writeUrlState } from './live/url.js';
+import { exportRun } from './replay/export.js';
+import * as sweepPanel from './sweep/sweep_panel.js';
+import { keyCommand, replayKey } from './live/keys.js';
+import * as replayView from './replay/replay_view.js';
+import * as lqrInfo from './panel/lqr_info.js';
+import * as pinView from './pins/pin_view.js';
+import { PlanHistory } from './replay/plan_history.js';
 
 const log = new RunLog();
 const plans = new PlanHistory(); // the live run's plans, for its replay

@@ -1,7 +1,7 @@
 // What the page holds besides the step log (state.js): the scenario and the accepted edits, the
 // session's spec, plan and status, the solver charts' series, and the figures the tests read.
 // Every transition is pure: it returns a new state and leaves its input as it was.
-import { mergeSpec } from './spec.js';
+import { mergeSpec } from '../core/spec.js';
 import { addIteration, addSolve, costOfPlan, emptyCost, emptySolves } from './history.js';
 import { editAnswered, emptyLatency, planDrawn } from './latency.js';
 import { newEpisode, watchTracking } from './tracking.js';

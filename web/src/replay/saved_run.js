@@ -1,7 +1,7 @@
 // A run saved to a file, opened for replay: the dashboard's JSON export (export.js) or a
 // POST /api/runs result (docs/API.md, "The result"). Both hold t, z, u and z_des per step; the
 // export adds the step numbers n. A file that is neither is rejected with what is wrong in it.
-import { RunLog } from './state.js';
+import { RunLog } from '../core/state.js';
 
 const WHAT = 'a quadlab run (the dashboard\'s JSON export or a POST /api/runs result)';
 

@@ -3,7 +3,7 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import { costNote, fixedTicks, replanRange } from './chart_axes.js';
-import { drawPins, pinExtent } from './pin_overlay.js';
+import { drawPins, pinExtent } from '../pins/pin_overlay.js';
 
 const WINDOW_S = 10; // rolling window while flying; the whole run is shown when paused
 const SYNC_KEY = 'quadlab-time';

@@ -1,8 +1,8 @@
 // Exports of a run, as JSON or as the CSV of docs/API.md. A live session's export is the
 // server's recording (every step since the reset, GET .../recording), so no step the stream could
 // not deliver is missing; without one (or if it cannot be fetched) it is the steps received.
-import * as api from './api.js';
-import { STATE_NAMES } from './state.js';
+import * as api from '../core/api.js';
+import { STATE_NAMES } from '../core/state.js';
 
 export const CSV_HEADER = [
   't', ...STATE_NAMES, 'u1', 'u2', ...STATE_NAMES.map((name) => `${name}_des`),

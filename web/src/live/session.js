@@ -1,8 +1,8 @@
 // One live session on the server: create it, listen to its events, edit it, delete it.
 // Edits are coalesced: at most one PATCH is in flight and the newest value wins.
-import * as api from './api.js';
-import { mergeSpec } from './spec.js';
-import { PATCH_RETRY_MS } from './retry.js';
+import * as api from '../core/api.js';
+import { mergeSpec } from '../core/spec.js';
+import { PATCH_RETRY_MS } from '../core/retry.js';
 
 export class Session {
   /**

@@ -2,7 +2,7 @@
 // the closed-loop eigenvalues of A + BK and their spectral radius, so a weight change shows
 // what it does to the poles and not only to the curves. The eigenvalues come from POST /api/lqr
 // for the session's model and weights (the same DARE about hover the session's LQR solves).
-import * as api from './api.js';
+import * as api from '../core/api.js';
 
 const STATES = ['x', 'vx', 'y', 'vy', 'θ', 'ω'];
 let folder, body;

@@ -2,8 +2,8 @@
 // steps (a RunLog) and the spec they flew. Pure: every function returns new values. A pin is
 //   {name, colour, scenario, overrides (the edits on the scenario's defaults), spec, log}.
 // Local storage keeps the steps; a link keeps only what flies the run again (name, scenario, overrides).
-import { RunLog } from './state.js';
-import { logOfRun } from './saved_run.js';
+import { RunLog } from '../core/state.js';
+import { logOfRun } from '../replay/saved_run.js';
 
 export const MAX_PINS = 4;
 // Clear of every chart series and scene colour (plots.js, scene.js), so a pin's pixels are its own.

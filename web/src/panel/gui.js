@@ -1,8 +1,8 @@
 // The lil-gui panel: it binds one plain params object and turns edits into partial specs
 // (docs/API.md merge rules: objects merge, arrays replace) handed to the `patch` handler.
 import GUI from 'lil-gui';
-import { mergeSpec } from './spec.js';
-import { firstValue } from './thrust.js';
+import { mergeSpec } from '../core/spec.js';
+import { firstValue } from '../scene/thrust.js';
 import { guardWheel } from './wheel_guard.js';
 import { attachEntry } from './weight_entry.js';
 import { addSettings, loadSettings } from './gui_settings.js';

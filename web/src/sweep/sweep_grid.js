@@ -2,7 +2,7 @@
 // choices, a cell's spec paths written into a spec, the aggregates laid out as a matrix over the
 // grid, the colour scale, histogram bins and the progress line. docs/README "Sweeps": cells are
 // the grid's combinations in row-major order over the paths sorted by name, the last fastest.
-import { mergeSpec } from './spec.js';
+import { mergeSpec } from '../core/spec.js';
 
 /** The parameters offered, as spec paths: a default range and spacing for each. */
 export const PARAMETERS = [

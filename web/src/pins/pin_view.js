@@ -1,11 +1,11 @@
 // Pin and compare (issue 10): the pinned runs (pins.js) kept in local storage and the link,
 // drawn in the scene and the charts, and their table (pin_table.js) against the live run.
 // "compare controllers" flies the live scenario with each controller (POST /api/compare) as pins.
-import * as api from './api.js';
-import * as scene from './scene.js';
+import * as api from '../core/api.js';
+import * as scene from '../scene/scene.js';
 import * as table from './pin_table.js';
-import { mergeSpec } from './spec.js';
-import { logOfRun } from './saved_run.js';
+import { mergeSpec } from '../core/spec.js';
+import { logOfRun } from '../replay/saved_run.js';
 import { runMetrics } from './run_metrics.js';
 import {
   MAX_PINS, STORAGE_KEY, addPin, fromStorage, matchLink, removePin, stepsOfRun, toLink, toStorage,

@@ -5,7 +5,7 @@
 // Progress is POLLED (GET /api/sweeps/{id} every 250 ms) rather than streamed: a page may hold one
 // EventSource only, and the live session's stream already is that one.
 import uPlot from 'uplot';
-import * as api from './api.js';
+import * as api from '../core/api.js';
 import {
   METRICS, PARAMETERS, STATS, autoLog, axesOf, cellAt, cellIndices, cellRows, cellValues, defaultRange, figure, histogram,
   matrix, progressText, rowFigure, runOverrides, short, sizeOf, sweepDocument,

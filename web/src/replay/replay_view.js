@@ -3,10 +3,10 @@
 // file (saved_run.js). The state is replay.js's; this module draws it and runs playback.
 import * as replay from './replay.js';
 import * as timeline from './timeline.js';
-import * as scene from './scene.js';
-import * as plots from './plots.js';
+import * as scene from '../scene/scene.js';
+import * as plots from '../charts/plots.js';
 import { parseSavedRun } from './saved_run.js';
-import { runBounds } from './bounds.js';
+import { runBounds } from '../scene/bounds.js';
 
 let state = replay.following();
 let saved = null; // {log, spec, name}: the saved run opened last
