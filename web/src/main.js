@@ -89,7 +89,7 @@ function refreshPlots() {
   const live = !shown && (app.run?.status === 'running' || app.run?.status === 'holding'); // the hold law flies too
   const controller = app.spec?.controller?.type ?? app.plan?.controller;
   const limits = thrustLines(shown ? shown.spec : app.spec);
-  plots.update({ log: shown?.log ?? log, live, limits, cost: app.cost, solves: app.solves, controller, pins: pinView.shown() });
+  plots.update({ log: shown?.log ?? log, live, limits, cost: app.cost, solves: app.solves, controller, overlay: pinView.overlay() });
 }
 
 // The link: the settings and the pins (once a session runs, so it names the scenario shown).

@@ -3,7 +3,6 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import { costNote, fixedTicks, replanRange } from './chart_axes.js';
-import { drawPins, pinExtent } from '../pins/pin_overlay.js';
 
 const WINDOW_S = 10; // rolling window while flying; the whole run is shown when paused
 const SYNC_KEY = 'quadlab-time';
@@ -21,36 +20,36 @@ const sci = (u, values) => values.map((v) => (v == null ? '' : v.toExponential(0
 const ticks = (u, values) => fixedTicks(values);
 const TITLE = { labelSize: 14, labelFont: '11px system-ui, sans-serif', font: '11px system-ui, sans-serif' };
 
-// The y range holds the pinned runs too (their values within the x range shown).
-function withPins(u, chart, min, max) {
-  const extent = pinExtent(chart, pinsShown, u.scales.x);
+// The y range holds the overlay's lines too (their values within the x range shown).
+function withOverlay(u, chart, min, max) {
+  const extent = overlay?.extent(chart, u.scales.x);
   if (!extent) return [min, max];
   return [Math.min(min ?? extent[0], extent[0]), Math.max(max ?? extent[1], extent[1])];
 }
 
 // Each time chart: its series, how to cut its columns out of the RunLog from index i0, and the
-// columns a pinned run overlays.
+// columns of another run that an overlay draws over it (`overlaid`).
 const TIME_CHARTS = [
   {
     id: 'position',
     unit: 'position (m)',
     series: [line('x (m)', '#4fc3f7'), ref('x ref', '#4fc3f7'), line('y (m)', '#ffb74d'), ref('y ref', '#ffb74d')],
     columns: (log, i0) => [log.z[0], log.zDes[0], log.z[2], log.zDes[2]].map((c) => c.slice(i0)),
-    pinned: (log) => [log.z[0], log.z[2]],
+    overlaid: (log) => [log.z[0], log.z[2]],
   },
   {
     id: 'attitude',
     unit: 'θ (rad)',
     series: [line('θ (rad)', '#c77dff'), ref('θ ref', '#c77dff')],
     columns: (log, i0) => [log.z[4], log.zDes[4]].map((c) => c.slice(i0)),
-    pinned: (log) => [log.z[4]],
+    overlaid: (log) => [log.z[4]],
   },
   {
     id: 'velocity',
     unit: 'm/s, rad/s',
     series: [line('vx (m/s)', '#4fc3f7'), line('vy (m/s)', '#ffb74d'), line('ω (rad/s)', '#c77dff')],
     columns: (log, i0) => [log.z[1], log.z[3], log.z[5]].map((c) => c.slice(i0)),
-    pinned: (log) => [log.z[1], log.z[3], log.z[5]],
+    overlaid: (log) => [log.z[1], log.z[3], log.z[5]],
   },
   {
     id: 'thrust',
@@ -66,15 +65,17 @@ const TIME_CHARTS = [
       const n = log.length - i0;
       return [log.u[0].slice(i0), log.u[1].slice(i0), constant(n, hover), constant(n, uMin), constant(n, uMax)];
     },
-    pinned: (log) => [log.u[0], log.u[1]],
+    overlaid: (log) => [log.u[0], log.u[1]],
   },
 ];
 
 const charts = new Map(); // id → {plot, box}
 let model = null;
 let frameRequested = false;
-let drawn = { version: -1, live: null, cost: -1, solves: -1, pins: null };
-let pinsShown = []; // the pinned runs overlaid on the time charts (pin_overlay.js)
+let drawn = { version: -1, live: null, cost: -1, solves: -1, overlay: null };
+// Other runs' lines over the time charts, from whoever holds those runs (the pins):
+// {extent(chart, xScale) → [lo, hi] | null, draw(chart, u)}, or null for none.
+let overlay = null;
 let cursorT = null; // the replayed t: a line on every time chart (null: none)
 let cursorMoved = false;
 const cursorsDrawn = {}; // id → {t, x (CSS px from the canvas's left)} as last drawn, for tests
@@ -135,9 +136,9 @@ export function init(root) {
   for (const chart of TIME_CHARTS) {
     const box = root.querySelector(`#chart-${chart.id}`);
     const options = {
-      scales: { x: { time: false }, y: { range: (u, min, max) => yRange(u, ...withPins(u, chart, min, max)) } },
+      scales: { x: { time: false }, y: { range: (u, min, max) => yRange(u, ...withOverlay(u, chart, min, max)) } },
       cursor: { sync: { key: SYNC_KEY }, drag: { x: true, y: false, setScale: false } },
-      hooks: { draw: [(u) => drawPins(chart, u, pinsShown), (u) => drawCursor(chart.id, u)], setSelect: [zoomToSelection] },
+      hooks: { draw: [(u) => overlay?.draw(chart, u), (u) => drawCursor(chart.id, u)], setSelect: [zoomToSelection] },
       axes: [AXIS, { ...AXIS, ...TITLE, label: chart.unit, size: 44, values: ticks }],
       series: [{ label: 't (s)', value: (u, v) => (v == null ? '–' : v.toFixed(2)) }, ...chart.series],
     };
@@ -189,7 +190,7 @@ export function init(root) {
 
 /**
  * model: {log (RunLog), live (rolling window?), limits: {hover, uMin, uMax}, controller (its type),
- *         pins: [{colour, log}] (overlaid faded; a new array redraws),
+ *         overlay: {extent, draw} or null (other runs over the time charts; a new object redraws),
  *         cost: {version, iterations[], costs[]}, solves: {version, n[], ms[], iterations[]}}.
  * Redraws on the next animation frame, only what changed.
  */
@@ -257,8 +258,8 @@ function listenForPicks(plot) {
 function draw() {
   frameRequested = false;
   if (!model) return;
-  const { log, live, limits, cost, solves, controller, pins = [] } = model;
-  pinsShown = pins;
+  const { log, live, limits, cost, solves, controller } = model;
+  overlay = model.overlay ?? null;
   // LQR and TV-LQR do not iterate: a note says so in place of an empty cost chart.
   const { note, plot: costPlot } = charts.get('cost');
   const text = costNote(controller);
@@ -266,7 +267,7 @@ function draw() {
   note.textContent = text ?? '';
   costPlot.root.hidden = Boolean(text);
   // A saved run's log has its own version count: a change of log redraws too.
-  if (log !== drawn.log || log.version !== drawn.version || live !== drawn.live || pins !== drawn.pins) {
+  if (log !== drawn.log || log.version !== drawn.version || live !== drawn.live || overlay !== drawn.overlay) {
     const tLast = log.length ? log.t[log.length - 1] : 0;
     const i0 = live && !zoom ? log.indexAtTime(tLast - WINDOW_S) : 0;
     const t = log.t.slice(i0);
@@ -275,7 +276,7 @@ function draw() {
       plot.setData([t, ...chart.columns(log, i0, limits)]);
       if (zoom) plot.setScale('x', zoom); // setData re-fitted x to the data
     }
-    drawn = { ...drawn, version: log.version, live, log, pins };
+    drawn = { ...drawn, version: log.version, live, log, overlay };
     cursorMoved = false; // setData redrew the cursor too
   }
   if (cursorMoved) {

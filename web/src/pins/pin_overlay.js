@@ -1,5 +1,6 @@
-// Pinned runs drawn over a time chart (plots.js): each of the chart's pinned columns as a faded
-// line in the pin's colour, under the replay cursor, clipped to the plotting area.
+// Pinned runs drawn over a time chart (plots.js): each of the chart's overlaid columns as a faded
+// line in the pin's colour, under the replay cursor, clipped to the plotting area. The charts know
+// no pins: pinOverlay hands them the hook they call.
 import uPlot from 'uplot';
 
 export const PIN_ALPHA = 0.6; // faded: the live run's lines stay in front
@@ -19,7 +20,7 @@ export function pinExtent(chart, pins, x) {
   let hi = -Infinity;
   for (const { log } of pins) {
     const [i0, i1] = x.min == null ? [0, log.length] : within(log.t, x.min, x.max);
-    for (const column of chart.pinned(log)) {
+    for (const column of chart.overlaid(log)) {
       for (let i = i0; i < i1; i++) {
         const v = column[i];
         if (v === null || !Number.isFinite(v)) continue;
@@ -63,8 +64,14 @@ export function drawPins(chart, u, pins) {
     const [i0, i1] = within(log.t, u.scales.x.min, u.scales.x.max);
     ctx.strokeStyle = colour;
     ctx.beginPath();
-    for (const column of chart.pinned(log)) polyline(u, ctx, log.t, column, Math.max(0, i0 - 1), Math.min(log.length, i1 + 1));
+    for (const column of chart.overlaid(log)) polyline(u, ctx, log.t, column, Math.max(0, i0 - 1), Math.min(log.length, i1 + 1));
     ctx.stroke();
   }
   ctx.restore();
+}
+
+/** The charts' overlay hook ({extent, draw}) for `pins`; null when there are none. */
+export function pinOverlay(pins) {
+  if (!pins.length) return null;
+  return { extent: (chart, x) => pinExtent(chart, pins, x), draw: (chart, u) => drawPins(chart, u, pins) };
 }

@@ -7,6 +7,7 @@ import * as table from './pin_table.js';
 import { mergeSpec } from '../core/spec.js';
 import { logOfRun } from '../replay/saved_run.js';
 import { runMetrics } from './run_metrics.js';
+import { pinOverlay } from './pin_overlay.js';
 import {
   MAX_PINS, STORAGE_KEY, addPin, fromStorage, matchLink, removePin, stepsOfRun, toLink, toStorage,
 } from './pins.js';
@@ -15,6 +16,7 @@ export const CONTROLLERS = [['LQR', 'lqr'], ['TV-LQR', 'tvlqr'], ['iLQR', 'ilqr'
 const TABLE_MS = 500; // the live row follows the run twice a second
 
 let pins = [];
+let chartOverlay = null; // the pins' lines on the charts, made again when the pins change
 let comparing = false;
 let deps = {};
 let shownVersion = -1; // the live log's version and the spec the live row shows
@@ -33,13 +35,14 @@ export function init(root, d) {
   showTable();
 }
 
-/** The pins the charts overlay: a new array after every change. */
-export const shown = () => pins;
+/** The charts' overlay of the pins (pin_overlay.js): a new one after every change. */
+export const overlay = () => chartOverlay;
 /** The pins as the link keeps them. */
 export const links = () => toLink(pins);
 
 function setPins(next) {
   pins = next;
+  chartOverlay = pinOverlay(pins);
   try {
     localStorage.setItem(STORAGE_KEY, toStorage(pins));
   } catch (err) {
