@@ -1,6 +1,7 @@
 // How well the vehicle follows its plan, as the server judges it (`tracking` and `tracking_error`
 // in status events and the session view; absent from servers before issue 9): the words on the
 // status pill, and the one notice per episode when the vehicle is lost.
+import { formatMetres } from '../core/format.js';
 
 const WORDS = { on_plan: 'on plan', off_plan: 'off plan', lost: 'lost' };
 
@@ -8,10 +9,6 @@ const WORDS = { on_plan: 'on plan', off_plan: 'off plan', lost: 'lost' };
 export function trackingText({ tracking, tracking_error: error }) {
   if (!WORDS[tracking]) return '';
   return Number.isFinite(error) ? `${WORDS[tracking]} ${formatMetres(error)}` : WORDS[tracking];
-}
-
-export function formatMetres(m) {
-  return m >= 10 ? `${m.toFixed(0)} m` : m >= 1 ? `${m.toFixed(1)} m` : `${m.toFixed(2)} m`;
 }
 
 // What to try when a controller lost the vehicle.

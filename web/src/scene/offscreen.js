@@ -1,6 +1,6 @@
 // The arrow at the scene's edge that points toward the vehicle when it is off screen, with its
 // distance from the view's centre. Clicking it brings the vehicle back into view.
-import { formatMetres } from '../live/tracking.js';
+import { formatMetres } from '../core/format.js';
 
 const MARGIN_PX = 30; // the arrow's centre stays this far inside the scene's edge
 
