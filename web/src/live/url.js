@@ -1,7 +1,9 @@
 // The settings that reproduce a run live in the URL hash, so a shared link opens the same run:
 //   #scenario=flip&speed=1&spec={"controller":{"Q":[...]}}
 // `spec` holds only the edits made on top of the scenario's defaults (the server merges them back).
-// `pins` (pins.js) lists the pinned runs as {name, scenario, overrides}: a link flies them again.
+// `pins` lists the pinned runs as {name, scenario, overrides} (their link form is pins.js's): a
+// link flies them again.
+import { fromLink } from '../pins/pins.js';
 
 export function readUrlState(hash = window.location.hash) {
   const params = new URLSearchParams(hash.replace(/^#/, ''));
@@ -16,20 +18,8 @@ export function readUrlState(hash = window.location.hash) {
     scenario: params.get('scenario') ?? null,
     speed: Number.isFinite(speed) && speed > 0 ? speed : 1,
     overrides,
-    pins: readPins(params.get('pins')),
+    pins: fromLink(params.get('pins')),
   };
-}
-
-// null when the link names no pins (local storage's then stand); a bad list is no pins.
-function readPins(text) {
-  if (text === null) return null;
-  try {
-    const list = JSON.parse(text);
-    const ok = (p) => p && typeof p.name === 'string' && typeof p.scenario === 'string';
-    return Array.isArray(list) ? list.filter(ok).map((p) => ({ ...p, overrides: p.overrides ?? {} })) : [];
-  } catch {
-    return [];
-  }
 }
 
 export function urlFor({ scenario, speed, overrides, pins = [] }) {

@@ -80,6 +80,18 @@ export function fromStorage(text) {
 /** What a link holds of the pins: enough to fly each again. */
 export const toLink = (pins) => pins.map(({ name, scenario, overrides }) => ({ name, scenario, overrides }));
 
+/** A link's `pins` text read back: null when the link names none (local storage's then stand), [] for a bad list. */
+export function fromLink(text) {
+  if (text === null) return null;
+  try {
+    const list = JSON.parse(text);
+    const ok = (p) => p && typeof p.name === 'string' && typeof p.scenario === 'string';
+    return Array.isArray(list) ? list.filter(ok).map((p) => ({ ...p, overrides: p.overrides ?? {} })) : [];
+  } catch {
+    return [];
+  }
+}
+
 const sameRun = (a, b) => a.name === b.name && a.scenario === b.scenario && JSON.stringify(a.overrides) === JSON.stringify(b.overrides);
 
 /**
