@@ -1,7 +1,11 @@
 // Wires the page together: the URL's settings → a live session → its events into the run log,
 // the page state (app.js), the scene, the plots and the status bar; panel edits and dragged
 // targets → coalesced PATCHes; the timeline replays the run so far or a saved run (replay_view.js).
-import './style.css';
+// The CSS comes in this order, so the cascade is the one the page was drawn with.
+import './live/page.css';
+import './scene/scene.css';
+import './charts/charts.css';
+import './panel/panel.css';
 import './sweep/sweep.css';
 import './replay/timeline.css';
 import './pins/pins.css';
