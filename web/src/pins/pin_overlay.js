@@ -70,8 +70,7 @@ export function drawPins(chart, u, pins) {
   ctx.restore();
 }
 
-/** The charts' overlay hook ({extent, draw}) for `pins`; null when there are none. */
+/** The charts' overlay hook ({extent, draw}) for `pins` ([{colour, log}]); a new one redraws them. */
 export function pinOverlay(pins) {
-  if (!pins.length) return null;
   return { extent: (chart, x) => pinExtent(chart, pins, x), draw: (chart, u) => drawPins(chart, u, pins) };
 }

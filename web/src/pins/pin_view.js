@@ -16,7 +16,7 @@ export const CONTROLLERS = [['LQR', 'lqr'], ['TV-LQR', 'tvlqr'], ['iLQR', 'ilqr'
 const TABLE_MS = 500; // the live row follows the run twice a second
 
 let pins = [];
-let chartOverlay = null; // the pins' lines on the charts, made again when the pins change
+let chartOverlay = pinOverlay(pins); // the pins' lines on the charts, made again when the pins change
 let comparing = false;
 let deps = {};
 let shownVersion = -1; // the live log's version and the spec the live row shows
