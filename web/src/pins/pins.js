@@ -2,8 +2,8 @@
 // steps (a RunLog) and the spec they flew. Pure: every function returns new values. A pin is
 //   {name, colour, scenario, overrides (the edits on the scenario's defaults), spec, log}.
 // Local storage keeps the steps; a link keeps only what flies the run again (name, scenario, overrides).
-import { RunLog } from './state.js';
-import { logOfRun } from './saved_run.js';
+import { RunLog } from '../core/state.js';
+import { logOfRun } from '../replay/saved_run.js';
 
 export const MAX_PINS = 4;
 // Clear of every chart series and scene colour (plots.js, scene.js), so a pin's pixels are its own.
@@ -79,6 +79,18 @@ export function fromStorage(text) {
 
 /** What a link holds of the pins: enough to fly each again. */
 export const toLink = (pins) => pins.map(({ name, scenario, overrides }) => ({ name, scenario, overrides }));
+
+/** A link's `pins` text read back: null when the link names none (local storage's then stand), [] for a bad list. */
+export function fromLink(text) {
+  if (text === null) return null;
+  try {
+    const list = JSON.parse(text);
+    const ok = (p) => p && typeof p.name === 'string' && typeof p.scenario === 'string';
+    return Array.isArray(list) ? list.filter(ok).map((p) => ({ ...p, overrides: p.overrides ?? {} })) : [];
+  } catch {
+    return [];
+  }
+}
 
 const sameRun = (a, b) => a.name === b.name && a.scenario === b.scenario && JSON.stringify(a.overrides) === JSON.stringify(b.overrides);
 
