@@ -171,7 +171,7 @@ TEST_F(ServerTest, ChunkedBodiesOnUnboundedRoutesAre411) {
 
 // A chunked body in 3 chunks (so a reader that took only the first would see bad JSON).
 std::string chunked_request(const std::string& path, const std::string& body) {
-  std::string request = "POST " + path + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n"
+  std::string request = "POST " + path + " HTTP/1.1\r\n" + test_host() + "Connection: close\r\n"
                         "Content-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n";
   const std::size_t third = body.size() / 3 + 1;
   for (std::size_t at = 0; at < body.size(); at += third) {
