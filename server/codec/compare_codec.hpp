@@ -13,12 +13,10 @@
 #include <nlohmann/json.hpp>
 
 #include "api_error.hpp"
+#include "api_limits.hpp"
 #include "quadlab/compare.hpp"
 
 namespace quadlab::server {
-
-inline constexpr int kMaxCompareVariants = 8;
-inline constexpr std::size_t kMaxVariantName = 64;
 
 struct CompareVariant {
   std::string name;

@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "api_error.hpp"
+#include "api_limits.hpp"
 #include "live_limits.hpp"
 #include "quadlab/spec.hpp"
 
@@ -50,16 +51,6 @@ std::string number_text(double x);
 // That 422, for a model known to be too fast at `speed`.
 ApiError too_fast_error(double speed, const std::string& path = "model");
 
-inline constexpr int kMaxHorizon = 100000;
-// iLQR work cap, in steps × iterations: horizon × max_iterations above this is a 422 on
-// controller.max_iterations, so no request holds a core for long. The worst accepted request, a
-// box-DDP flip of 100000 steps × 40 iterations in [0, 10], takes 1.95 s of CPU (user time, 2-core
-// dev machine); with kMaxScheduleSegments, LQR and TV-LQR over 100000 steps take 0.25 and 0.43 s.
-// The study's tasks (1000 steps × 100 iterations) use 2.5% of it. Controller mpc counts its whole
-// run against the same budget (spec_validate.cpp, mpc_resolve_work; docs/API.md, "MPC work").
-inline constexpr long long kIlqrWorkBudget = 4'000'000;
-// Each step looks its segment up in the schedule, so a long one multiplies every pass over the
-// horizon; the study's schedules have three.
-inline constexpr std::size_t kMaxScheduleSegments = 100;
+// The bounds (kMaxHorizon, kIlqrWorkBudget, kMaxScheduleSegments...) are in api_limits.hpp.
 
 }  // namespace quadlab::server

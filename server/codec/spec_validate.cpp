@@ -95,7 +95,8 @@ void validate_mpc(const ControllerSpec& c, int horizon, const std::string& contr
           "must be between 0 (to the end of the scenario) and " + std::to_string(kMaxHorizon) + " steps");
   require(m.replan_every >= 1 && m.replan_every <= kMaxHorizon, member(path, "replan_every"),
           "must be between 1 and " + std::to_string(kMaxHorizon) + " steps");
-  require(m.max_iterations >= 1 && m.max_iterations <= 1000, member(path, "max_iterations"), "must be between 1 and 1000");
+  require(m.max_iterations >= 1 && m.max_iterations <= kMaxIlqrIterations, member(path, "max_iterations"),
+          "must be between 1 and " + std::to_string(kMaxIlqrIterations));
   require(m.delay_steps >= 0 && m.delay_steps <= kMaxHorizon, member(path, "delay_steps"),
           "must be between 0 and " + std::to_string(kMaxHorizon) + " steps");
   if (c.type != ControllerType::mpc) return;
@@ -119,7 +120,8 @@ void validate_controller(const ControllerSpec& c, int horizon, const std::string
     validate_segment(c.schedule[i], horizon, element(member(path, "schedule"), i));
   validate_limits(c, path);
   const std::string iterations = member(path, "max_iterations");
-  require(c.max_iterations >= 1 && c.max_iterations <= 1000, iterations, "must be between 1 and 1000");
+  require(c.max_iterations >= 1 && c.max_iterations <= kMaxIlqrIterations, iterations,
+          "must be between 1 and " + std::to_string(kMaxIlqrIterations));
   require_finite(c.tolerance, member(path, "tolerance"));
   require(c.tolerance > 0.0, member(path, "tolerance"), "must be > 0");
   if (c.type == ControllerType::ilqr) {

@@ -13,17 +13,12 @@
 #include <nlohmann/json.hpp>
 
 #include "api_error.hpp"
+#include "api_limits.hpp"
 #include "quadlab/sweep.hpp"
 
 namespace quadlab::server {
 
-// Size limits; beyond them parse_sweep answers 422 naming the field.
-inline constexpr int kMaxSweepCells = 10'000;        // the grid's product, field "grid"
-inline constexpr int kMaxSweepSeeds = 100'000;       // field "seeds"
-inline constexpr long long kMaxSweepRuns = 1'000'000;  // cells × seeds, field "seeds"
-// Σ over cells of horizon × seeds, field "seeds": 10⁹ closed-loop steps is about 2 minutes of one
-// core for LQR hover (bench/bench_sweep.cpp).
-inline constexpr long long kMaxSweepSteps = 1'000'000'000;
+// Size limits (kMaxSweepCells, kMaxSweepSeeds, kMaxSweepRuns, kMaxSweepSteps): api_limits.hpp.
 
 struct GridAxis {
   std::string path;                   // "controller.Q[0]"

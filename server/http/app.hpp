@@ -6,6 +6,7 @@
 #include <string>
 
 #include "access_guard.hpp"
+#include "api_limits.hpp"
 #include "guarded_server.hpp"
 #include "route_context.hpp"
 #include "session_manager.hpp"
@@ -29,8 +30,8 @@ struct AppConfig {
   // Sweeps (docs/API.md, "Sweeps"). Their rows go to a folder of this server's own, made under
   // sweep_dir (empty: the system's temp folder) and removed at shutdown.
   std::string sweep_dir;
-  int max_sweeps = 8;          // kept in all (finished ones evicted oldest first); beyond, 429
-  int max_running_sweeps = 1;  // running at once; the others are "queued"
+  int max_sweeps = kMaxSweeps;  // kept in all (finished ones evicted oldest first); beyond, 429
+  int max_running_sweeps = kMaxRunningSweeps;  // running at once; the others are "queued"
   int sweep_jobs = 0;          // worker threads of a running sweep; 0 = hardware threads
 };
 

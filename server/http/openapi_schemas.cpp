@@ -5,6 +5,7 @@
 #include <string>
 
 #include "api_error.hpp"
+#include "api_limits.hpp"
 #include "live_limits.hpp"
 #include "quadlab/scenarios.hpp"
 #include "session_types.hpp"
@@ -49,7 +50,7 @@ constexpr const char* kSchemas = R"json({
     "Q": {"$ref": "#/components/schemas/Vec6"}, "R": {"$ref": "#/components/schemas/Vec2"},
     "schedule": {"type": "array", "items": {"$ref": "#/components/schemas/Segment"}},
     "u_min": {"$ref": "#/components/schemas/ThrustLimit"}, "u_max": {"$ref": "#/components/schemas/ThrustLimit"},
-    "max_iterations": {"type": "integer", "minimum": 1, "maximum": 1000,
+    "max_iterations": {"type": "integer", "minimum": 1,
       "description": "iLQR; horizon × max_iterations must stay within the work budget"},
     "tolerance": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
     "initial_controls": {"type": "string"},
@@ -59,7 +60,7 @@ constexpr const char* kSchemas = R"json({
     "properties": {
       "horizon": {"type": "integer", "minimum": 0, "description": "steps in the window; 0: to the end (shrinking)"},
       "replan_every": {"type": "integer", "minimum": 1, "description": "steps between re-solves"},
-      "max_iterations": {"type": "integer", "minimum": 1, "maximum": 1000,
+      "max_iterations": {"type": "integer", "minimum": 1,
         "description": "iLQR iterations per warm re-solve (the first solve uses controller.max_iterations)"},
       "delay_steps": {"type": "integer", "minimum": 0,
         "description": "whole runs: a re-solve decided at step n starts from the state predicted at n + delay_steps and takes effect there"}}},
@@ -69,7 +70,7 @@ constexpr const char* kSchemas = R"json({
   "Spec": {"type": "object", "additionalProperties": false, "properties": {
     "scenario": {"type": "string"},
     "model": {"$ref": "#/components/schemas/Model"},
-    "horizon": {"type": "integer", "minimum": 1, "maximum": 100000},
+    "horizon": {"type": "integer", "minimum": 1},
     "initial_state": {"$ref": "#/components/schemas/Vec6"},
     "reference": {"$ref": "#/components/schemas/Reference"},
     "controller": {"$ref": "#/components/schemas/Controller"},
@@ -114,9 +115,9 @@ constexpr const char* kSchemas = R"json({
       "description": "added to (vx, vy, omega)"}}},
   "CompareRequest": {"type": "object", "additionalProperties": false, "required": ["variants"], "properties": {
     "base": {"$ref": "#/components/schemas/SpecPatch"},
-    "variants": {"type": "array", "minItems": 1, "maxItems": 8, "items": {"type": "object",
+    "variants": {"type": "array", "minItems": 1, "items": {"type": "object",
       "additionalProperties": false, "required": ["name"], "properties": {
-        "name": {"type": "string", "minLength": 1, "maxLength": 64},
+        "name": {"type": "string", "minLength": 1},
         "patch": {"$ref": "#/components/schemas/SpecPatch"}}}}}},
   "ComparisonRow": {"type": "object", "required": ["name", "cost", "max_position_error", "rms_position_error",
       "max_abs_u", "saturated_steps", "settle_time"], "properties": {
@@ -249,6 +250,10 @@ void fill_from_code(nlohmann::json& s) {
   prop("Spec", "scenario")["enum"] = scenario_names;
   prop("Spec", "on_end")["enum"] = names<OnEnd>();
   prop("Spec", "horizon")["maximum"] = kMaxHorizon;
+  prop("Controller", "max_iterations")["maximum"] = kMaxIlqrIterations;
+  prop("MpcSettings", "max_iterations")["maximum"] = kMaxIlqrIterations;
+  prop("CompareRequest", "variants")["maxItems"] = kMaxCompareVariants;
+  prop("CompareRequest", "variants")["items"]["properties"]["name"]["maxLength"] = kMaxVariantName;
   for (const char* key : {"horizon", "replan_every", "delay_steps"}) prop("MpcSettings", key)["maximum"] = kMaxHorizon;
   prop("SolverReport", "status")["enum"] = names<SolveStatus>();
   prop("LqrSolution", "status")["enum"] = names<SolveStatus>();

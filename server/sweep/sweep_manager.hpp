@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "api_limits.hpp"
 #include "solve_gate.hpp"
 #include "sweep_job.hpp"
 
@@ -20,8 +21,8 @@ namespace quadlab::server {
 
 struct SweepManagerConfig {
   std::filesystem::path dir;  // where the per-server rows folder is made; empty: temp_directory_path()
-  int max_kept = 8;           // sweeps kept in all; finished ones are evicted oldest first for a new one
-  int max_running = 1;        // sweeps running at once; the others wait, "queued"
+  int max_kept = kMaxSweeps;  // sweeps kept in all; finished ones are evicted oldest first for a new one
+  int max_running = kMaxRunningSweeps;  // sweeps running at once; the others wait, "queued"
   int jobs = 0;               // worker threads per running sweep; 0: the cores
   int worker_nice = 10;       // niceness added to sweep workers (live sessions win the CPU)
   SolveGate* gate = nullptr;  // shared with interactive solves (solve_gate.hpp)
