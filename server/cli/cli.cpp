@@ -22,10 +22,10 @@ namespace {
 std::string read_bounded(std::istream& in, const std::string& path, const std::string& option) {
   std::string text(kMaxDocumentBytes + 1, '\0');
   in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  if (in.bad()) throw ApiError(400, ErrorCode::bad_input, "cannot read " + path, option);
+  if (in.bad()) throw ApiError(ErrorCode::bad_input, "cannot read " + path, option);
   text.resize(static_cast<std::size_t>(in.gcount()));
   if (text.size() > kMaxDocumentBytes)
-    throw ApiError(400, ErrorCode::bad_input, path + " is over " + std::to_string(kMaxDocumentBytes) + " bytes", option);
+    throw ApiError(ErrorCode::bad_input, path + " is over " + std::to_string(kMaxDocumentBytes) + " bytes", option);
   return text;
 }
 
@@ -36,16 +36,16 @@ json read_json_file(const std::string& path, const std::string& option) {
   std::ifstream file;
   if (path != "-") {
     std::error_code ec;
-    if (std::filesystem::is_directory(path, ec)) throw ApiError(400, ErrorCode::bad_input, path + " is a directory", option);
+    if (std::filesystem::is_directory(path, ec)) throw ApiError(ErrorCode::bad_input, path + " is a directory", option);
     file.open(path, std::ios::binary);
-    if (!file) throw ApiError(400, ErrorCode::bad_input, "cannot read " + path, option);
+    if (!file) throw ApiError(ErrorCode::bad_input, "cannot read " + path, option);
   }
   const std::string text = read_bounded(path == "-" ? std::cin : file, path, option);
   try {
     return parse_json(text);
   } catch (const ApiError& e) {
     if (e.code != ErrorCode::bad_json) throw;
-    throw ApiError(400, ErrorCode::bad_json, e.what(), option);
+    throw ApiError(ErrorCode::bad_json, e.what(), option);
   }
 }
 

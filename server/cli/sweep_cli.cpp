@@ -80,7 +80,7 @@ int run_sweep_file(const SweepOptions& o, std::ostream& out, std::ostream& err) 
   const bool csv = o.out.size() >= 4 && o.out.compare(o.out.size() - 4, 4, ".csv") == 0;
   if (!o.out.empty()) {
     rows_file.open(o.out, std::ios::binary | std::ios::trunc);
-    if (!rows_file) throw ApiError(400, ErrorCode::bad_input, "cannot write " + o.out, "--out");
+    if (!rows_file) throw ApiError(ErrorCode::bad_input, "cannot write " + o.out, "--out");
     if (csv) rows_file << rows_csv_header();
   }
   SweepAggregator aggregator(static_cast<int>(sweep.seeds.size()));
@@ -94,7 +94,7 @@ int run_sweep_file(const SweepOptions& o, std::ostream& out, std::ostream& err) 
   progress.finish();
   if (rows_file.is_open()) {
     rows_file.close();
-    if (!rows_file) throw ApiError(400, ErrorCode::bad_input, "cannot write " + o.out, "--out");
+    if (!rows_file) throw ApiError(ErrorCode::bad_input, "cannot write " + o.out, "--out");
   }
   out << aggregates_to_json(aggregator.finish()).dump() << '\n';
   return out.good() ? 0 : 1;
@@ -106,7 +106,7 @@ int merge_rows(const std::vector<std::string>& files, std::ostream& out) {
   SweepAggregator aggregator;
   for (const std::string& path : files) {
     std::ifstream in(path, std::ios::binary);
-    if (!in) throw ApiError(400, ErrorCode::bad_input, "cannot read " + path, path);
+    if (!in) throw ApiError(ErrorCode::bad_input, "cannot read " + path, path);
     std::string line;
     for (long long n = 1; std::getline(in, line); ++n) {
       if (line.empty()) continue;
@@ -123,7 +123,7 @@ int merge_rows(const std::vector<std::string>& files, std::ostream& out) {
         throw invalid_field(at, "repeats cell " + std::to_string(row.cell) + " seed " + std::to_string(row.seed) +
                                     " (a shard given twice?)");
     }
-    if (in.bad()) throw ApiError(400, ErrorCode::bad_input, "cannot read " + path, path);
+    if (in.bad()) throw ApiError(ErrorCode::bad_input, "cannot read " + path, path);
   }
   out << aggregates_to_json(aggregator.finish()).dump() << '\n';
   return out.good() ? 0 : 1;

@@ -120,7 +120,7 @@ json parse_limited(const std::string& text) {
   } catch (const TooDeep&) {
     PathTracker tracker(kMaxJsonDepth);
     json::sax_parse(text, &tracker);
-    throw ApiError(400, ErrorCode::too_deep, "nests deeper than " + std::to_string(kMaxJsonDepth) + " levels of arrays and objects",
+    throw ApiError(ErrorCode::too_deep, "nests deeper than " + std::to_string(kMaxJsonDepth) + " levels of arrays and objects",
                    tracker.field());
   } catch (const NulInString&) {
     PathTracker tracker(SIZE_MAX, true);
@@ -129,7 +129,7 @@ json parse_limited(const std::string& text) {
       throw invalid_field(tracker.nul_field(), "has a key with a NUL character (\\u0000): " + shown_key(tracker.nul_key()));
     throw invalid_field(tracker.nul_field(), "must not contain a NUL character (\\u0000)");
   } catch (const json::parse_error& e) {
-    throw ApiError(400, ErrorCode::bad_json, e.what());
+    throw ApiError(ErrorCode::bad_json, e.what());
   }
 }
 
@@ -159,7 +159,7 @@ std::string with_finite_numbers(const std::string& text) {
 json parse_json(const std::string& text) {
   // nlohmann's lexer takes a NUL for the end of the input, so {"horizon":3}\0garbage would pass.
   if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
-    throw ApiError(400, ErrorCode::bad_json, "a NUL byte at offset " + std::to_string(nul));
+    throw ApiError(ErrorCode::bad_json, "a NUL byte at offset " + std::to_string(nul));
   try {
     return parse_limited(text);
   } catch (const json::out_of_range&) {

@@ -85,7 +85,7 @@ bool is_login(const httplib::Request& req) {
 }
 
 ApiError forbidden(std::string field, std::string message) {
-  return ApiError(403, ErrorCode::forbidden, std::move(message), std::move(field));
+  return ApiError(ErrorCode::forbidden, std::move(message), std::move(field));
 }
 
 }  // namespace
@@ -171,7 +171,7 @@ std::optional<ApiError> AccessGuard::refusal(const httplib::Request& req) const 
     if (!own) return forbidden("Origin", "requests from the page at " + req.get_header_value("Origin") + " are not served");
   }
   if (needs_token() && req.path != "/api/health" && !has_token(req))
-    return ApiError(401, ErrorCode::unauthorized,
+    return ApiError(ErrorCode::unauthorized,
                     "this server needs its token: open the URL that quadlab serve printed (/?token=...), or send "
                     "Authorization: Bearer TOKEN",
                     "Authorization");

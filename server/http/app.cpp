@@ -44,7 +44,7 @@ bool has_body(const httplib::Request& req) {
 // A body whose length two readers could read two ways is refused (RFC 9112 §6.3): httplib would
 // take "abc" as 0, use the first of two lengths, and ignore a coding it does not know.
 std::optional<ApiError> ambiguous_framing(const httplib::Request& req) {
-  const auto bad = [](std::string message) { return ApiError(400, ErrorCode::bad_request, std::move(message)); };
+  const auto bad = [](std::string message) { return ApiError(ErrorCode::bad_request, std::move(message)); };
   if (req.has_header("Transfer-Encoding")) {
     if (req.get_header_value_count("Transfer-Encoding") > 1 || !is_chunked(req))
       return bad("Transfer-Encoding: only chunked is supported");
@@ -72,14 +72,14 @@ Server::HandlerResponse refuse(const httplib::Request& req, httplib::Response& r
 Server::HandlerResponse route_api(const httplib::Request& req, httplib::Response& res) {
   if (const auto error = ambiguous_framing(req)) return refuse(req, res, *error);
   const std::string allow = allowed_methods(req.path);
-  if (allow.empty()) return refuse(req, res, ApiError(404, ErrorCode::not_found, "no route " + req.path));
+  if (allow.empty()) return refuse(req, res, ApiError(ErrorCode::not_found, "no route " + req.path));
   const Route* route = find_route(req.method == "HEAD" ? "GET" : req.method, req.path);
   if (route == nullptr) {
     res.set_header("Allow", allow);
-    return refuse(req, res, ApiError(405, ErrorCode::method_not_allowed, req.method + " is not allowed here; use " + allow));
+    return refuse(req, res, ApiError(ErrorCode::method_not_allowed, req.method + " is not allowed here; use " + allow));
   }
   if (is_chunked(req) && !route->bounded_body)
-    return refuse(req, res, ApiError(411, ErrorCode::length_required, "send this body with a Content-Length"));
+    return refuse(req, res, ApiError(ErrorCode::length_required, "send this body with a Content-Length"));
   // Also for an empty body: a form or a no-cors fetch from another site sends one without a preflight.
   if (!route->request.empty() && req.has_header("Content-Type") && !is_json_media(req.get_header_value("Content-Type")))
     return refuse(req, res, not_json(req.get_header_value("Content-Type")));
@@ -99,20 +99,22 @@ void no_length_means_no_body(const httplib::Request& req) {
 Server::HandlerResponse route_static(const httplib::Request& req, httplib::Response& res, const std::string& root) {
   if (const auto error = ambiguous_framing(req)) return refuse(req, res, *error);
   if (req.method == "GET" || req.method == "HEAD") return Server::HandlerResponse::Unhandled;
-  if (!resolve_static(root, req.path)) return refuse(req, res, ApiError(404, ErrorCode::not_found, "no file " + req.path));
+  if (!resolve_static(root, req.path)) return refuse(req, res, ApiError(ErrorCode::not_found, "no file " + req.path));
   res.set_header("Allow", "GET, HEAD");
-  return refuse(req, res, ApiError(405, ErrorCode::method_not_allowed, req.method + " is not allowed here; use GET, HEAD"));
+  return refuse(req, res, ApiError(ErrorCode::method_not_allowed, req.method + " is not allowed here; use GET, HEAD"));
 }
 
 // The error shape for what httplib answers itself (unmatched route, unreadable request, a
-// Content-Length over the limit). Responses a handler already wrote are left as they are.
+// Content-Length over the limit): the code is the status's own (kErrorStatuses). Responses a
+// handler already wrote are left as they are.
 ApiError error_for_status(int status, const httplib::Request& req) {
-  switch (status) {
-    case 400: return ApiError(400, ErrorCode::bad_request, "the request could not be read");
-    case 404: return ApiError(404, ErrorCode::not_found, "no route " + req.path);
-    case 413: return ApiError(413, ErrorCode::payload_too_large, "the request body is over " + std::to_string(kMaxBodyBytes) + " bytes");
-    case 414: return ApiError(414, ErrorCode::uri_too_long, "the request URI is too long");
-    default: return ApiError(status, status >= 500 ? ErrorCode::internal : ErrorCode::http_error, "HTTP " + std::to_string(status));
+  const ErrorCode code = code_of_bare_status(status);
+  switch (code) {
+    case ErrorCode::bad_request: return ApiError(status, code, "the request could not be read");
+    case ErrorCode::not_found: return ApiError(status, code, "no route " + req.path);
+    case ErrorCode::payload_too_large: return ApiError(status, code, "the request body is over " + std::to_string(kMaxBodyBytes) + " bytes");
+    case ErrorCode::uri_too_long: return ApiError(status, code, "the request URI is too long");
+    default: return ApiError(status, code, "HTTP " + std::to_string(status));
   }
 }
 
@@ -195,9 +197,9 @@ void App::install_handlers() {
     try {
       std::rethrow_exception(ep);
     } catch (const std::exception& e) {
-      send_error(res, ApiError(500, ErrorCode::internal, e.what()));
+      send_error(res, ApiError(ErrorCode::internal, e.what()));
     } catch (...) {
-      send_error(res, ApiError(500, ErrorCode::internal, "unknown error"));
+      send_error(res, ApiError(ErrorCode::internal, "unknown error"));
     }
   });
   if (config_.log_requests) http_.set_logger(log_request);

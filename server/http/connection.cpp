@@ -195,7 +195,8 @@ void Connection::begin_linger() {
   deadline_ = ConnectionClock::now() + limits_.linger;
 }
 
-std::string error_response(int status, std::string_view reason, ErrorCode code, std::string_view message) {
+std::string error_response(ErrorCode code, std::string_view reason, std::string_view message) {
+  const int status = error_status(code).status;
   std::string body = "{\"error\":{\"code\":\"";
   body += name_of(code);
   body += "\",\"message\":\"";

@@ -104,7 +104,7 @@ class Connection {
 };
 
 // A complete response in the one error shape, for what the connection layer answers itself
-// (408, 431, 503) before httplib has seen the request.
-std::string error_response(int status, std::string_view reason, ErrorCode code, std::string_view message);
+// (408, 431, 503) before httplib has seen the request; the status is the code's (kErrorStatuses).
+std::string error_response(ErrorCode code, std::string_view reason, std::string_view message);
 
 }  // namespace quadlab::server

@@ -220,7 +220,7 @@ bool GuardedServer::process_and_close_socket(socket_t sock) {
   ConnectionPool* pool = current_pool;
   auto c = std::make_shared<Connection>(sock, pool->open_counter(), limits_);
   if (reject_connection) {
-    c->send_now(error_response(503, "Service Unavailable", ErrorCode::connection_limit, "too many open connections"));
+    c->send_now(error_response(ErrorCode::connection_limit, "Service Unavailable", "too many open connections"));
     return false;
   }
   pool->serve(std::move(c));

@@ -24,7 +24,7 @@ std::string media_type(const std::string& content_type) {
 }
 
 ApiError too_large() {
-  return ApiError(413, ErrorCode::payload_too_large, "the request body is over " + std::to_string(kMaxBodyBytes) + " bytes");
+  return ApiError(ErrorCode::payload_too_large, "the request body is over " + std::to_string(kMaxBodyBytes) + " bytes");
 }
 
 }  // namespace
@@ -33,7 +33,7 @@ bool is_json_media(const std::string& content_type) { return media_type(content_
 
 ApiError not_json(const std::string& content_type) {
   const std::string type = media_type(content_type);
-  return ApiError(415, ErrorCode::unsupported_media_type,
+  return ApiError(ErrorCode::unsupported_media_type,
                   "the body must be application/json" + (type.empty() ? std::string() : ", not " + type), "Content-Type");
 }
 
@@ -81,7 +81,7 @@ httplib::Server::HandlerWithContentReader bounded(httplib::Server::Handler handl
     }
     if (!complete) {
       res.set_header("Connection", "close");
-      return send_error(res, ApiError(400, ErrorCode::bad_request, "the request body could not be read"));
+      return send_error(res, ApiError(ErrorCode::bad_request, "the request body could not be read"));
     }
     httplib::Request with_body = req;  // `matches` still points into req.path, which outlives this call
     with_body.body = std::move(body);

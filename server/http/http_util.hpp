@@ -45,7 +45,7 @@ inline constexpr const char* kRetryAfterSeconds = "5";
 inline void require_slot(const SolveGate::Slot& slot, const SolveGate& gate, httplib::Response& res) {
   if (slot.ok()) return;
   res.set_header("Retry-After", "1");
-  throw ApiError(429, ErrorCode::too_many_requests, gate.busy_message());
+  throw ApiError(ErrorCode::too_many_requests, gate.busy_message());
 }
 
 // Runs handler, turning ApiError (and any other exception, as a 500) into the error shape.
@@ -56,9 +56,9 @@ void guarded(httplib::Response& res, Handler&& handler) {
   } catch (const ApiError& e) {
     send_error(res, e);
   } catch (const nlohmann::json::exception& e) {
-    send_error(res, ApiError(400, ErrorCode::bad_json, e.what()));
+    send_error(res, ApiError(ErrorCode::bad_json, e.what()));
   } catch (const std::exception& e) {
-    send_error(res, ApiError(500, ErrorCode::internal, e.what()));
+    send_error(res, ApiError(ErrorCode::internal, e.what()));
   }
 }
 

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "access_guard.hpp"
+#include "api_error.hpp"
 #include "route_table.hpp"
 #include "version.hpp"
 
@@ -38,6 +39,27 @@ json error_response(std::string description) {
   return {{"description", std::move(description)}, {"content", {{"application/json", {{"schema", ref("Error")}}}}}};
 }
 
+// Whether route `r` can answer `code`: no token is asked of /api/health, and only a route that
+// takes a body checks its Content-Type. Every other code may come from any route (the router,
+// the connection layer and the body limit answer before the handler).
+bool can_answer(const Route& r, ErrorCode code) {
+  if (code == ErrorCode::unauthorized) return r.path != "/api/health";
+  if (code == ErrorCode::unsupported_media_type) return !r.request.empty();
+  return true;
+}
+
+// One response per status the server sends (api_error.hpp, kErrorStatuses), naming its codes;
+// "default" is http_error, any other status httplib answers itself.
+void add_error_responses(const Route& r, json& responses) {
+  for (const ErrorStatus& e : kErrorStatuses) {
+    if (e.cli_only || !can_answer(r, e.code)) continue;
+    const std::string key = e.status == 0 ? "default" : std::to_string(e.status);
+    std::string line = std::string(name_of(e.code)) + ": " + std::string(e.when);
+    if (!responses.contains(key)) responses[key] = error_response(line);
+    else responses[key]["description"] = responses[key]["description"].get<std::string>() + "; " + line;
+  }
+}
+
 // Who may call (docs/API.md, "Access"): no credential on a server without a token, else the bearer
 // header or the cookie that /?token= sets. /api/health never needs one.
 json security(const Route& r) {
@@ -49,17 +71,8 @@ json operation(const Route& r) {
   json op = {{"summary", std::string(r.summary)},
              {"operationId", std::string(r.method) + std::string(r.path)},
              {"security", security(r)},
-             {"responses",
-              {{std::to_string(r.status), success_response(r)},
-               {"403", error_response("Host is not a name of this server, or (POST, PATCH, DELETE, WebSocket "
-                                      "upgrades) Origin is another site's: code forbidden, field Host or Origin")},
-               {"default", error_response("An error: 400, 404, 405, 411, 413, 415, 422, 429 or 503 (docs/API.md)")}}}};
-  if (r.path != "/api/health")
-    op["responses"]["401"] = error_response("The server has a token and the request did not carry it: code "
-                                            "unauthorized, field Authorization");
-  if (!r.request.empty())
-    op["responses"]["415"] = error_response("A Content-Type other than application/json, even with an empty body: "
-                                            "code unsupported_media_type, field Content-Type");
+             {"responses", {{std::to_string(r.status), success_response(r)}}}};
+  add_error_responses(r, op["responses"]);
   json params = path_parameters(r.path);
   if (r.csv)
     params.push_back({{"name", "format"}, {"in", "query"}, {"required", false},

@@ -25,7 +25,7 @@ void get_scenarios(const httplib::Request&, httplib::Response& res, RouteContext
 
 void get_scenario(const httplib::Request& req, httplib::Response& res, RouteContext&) {
   const auto spec = scenario_spec(req.matches[1].str());
-  if (!spec) throw ApiError(404, ErrorCode::not_found, "no scenario \"" + req.matches[1].str() + "\"");
+  if (!spec) throw ApiError(ErrorCode::not_found, "no scenario \"" + req.matches[1].str() + "\"");
   send_json(res, spec_to_json(*spec));
 }
 

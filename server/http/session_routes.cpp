@@ -39,7 +39,7 @@ auto spec_fields(F&& f) {
   }
 }
 
-ApiError no_session(const std::string& id) { return ApiError(404, ErrorCode::not_found, "no session \"" + id + "\""); }
+ApiError no_session(const std::string& id) { return ApiError(ErrorCode::not_found, "no session \"" + id + "\""); }
 
 std::shared_ptr<Session> session_at(const httplib::Request& req, SessionManager& sessions) {
   std::shared_ptr<Session> s = sessions.find(req.matches[1].str());
@@ -71,7 +71,7 @@ void post_session(const httplib::Request& req, httplib::Response& res, RouteCont
   const std::shared_ptr<Session> s = c.sessions.create(spec, speed);
   if (!s) {
     res.set_header("Retry-After", kRetryAfterSeconds);
-    throw ApiError(503, ErrorCode::session_limit, "the live-session limit (" +
+    throw ApiError(ErrorCode::session_limit, "the live-session limit (" +
                                                       std::to_string(c.sessions.config().max_sessions) +
                                                       ") is reached; retry later");
   }
@@ -118,7 +118,7 @@ void post_session_command(const httplib::Request& req, httplib::Response& res, R
     case CommandStatus::applied: break;
     case CommandStatus::closed: throw no_session(s->id());
     case CommandStatus::queue_full:
-      throw ApiError(429, ErrorCode::too_many_requests, "too many commands queued for this session; retry shortly");
+      throw ApiError(ErrorCode::too_many_requests, "too many commands queued for this session; retry shortly");
   }
   send_json(res, view_to_json(s->view()));
 }

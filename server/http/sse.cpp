@@ -104,7 +104,7 @@ bool StreamGate::enter(int target_streams) {
 void enter_or_refuse(httplib::Response& res, StreamGate& gate, int target_streams, const char* what) {
   if (gate.enter(target_streams)) return;
   res.set_header("Retry-After", "5");
-  throw ApiError(503, ErrorCode::stream_limit,
+  throw ApiError(ErrorCode::stream_limit,
                  "at most " + std::to_string(gate.max_per_target()) + " streams per " + what + " and " +
                      std::to_string(gate.max_total()) + " in all are open at once; close one or retry");
 }

@@ -142,10 +142,10 @@ void register_static_routes(httplib::Server& server, const std::string& web_root
   server.Get(R"(^(?!/api(/|$)).*)", [root = fs::path(web_root)](const httplib::Request& req, httplib::Response& res) {
     std::error_code ec;
     if (!fs::is_directory(root, ec))
-      return send_error(res, ApiError(404, ErrorCode::not_found, no_web_app(root)));
+      return send_error(res, ApiError(ErrorCode::not_found, no_web_app(root)));
     const auto file = resolve_static(root, req.path);
     const auto variant = file ? choose_variant(*file, req.get_header_value("Accept-Encoding")) : std::nullopt;
-    if (!variant) return send_error(res, ApiError(404, ErrorCode::not_found, "no file " + req.path));
+    if (!variant) return send_error(res, ApiError(ErrorCode::not_found, "no file " + req.path));
     if (!variant->coding.empty()) res.set_header("Content-Encoding", variant->coding);
     if (has_precompressed(*file)) res.set_header("Vary", "Accept-Encoding");  // caches keep one per coding
     res.set_header("Cache-Control", hashed_asset(req.path) ? "public, max-age=31536000, immutable" : "no-cache");

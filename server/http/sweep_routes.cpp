@@ -17,7 +17,7 @@ using nlohmann::json;
 
 std::shared_ptr<SweepJob> sweep_at(const httplib::Request& req, SweepManager& sweeps) {
   std::shared_ptr<SweepJob> job = sweeps.find(req.matches[1].str());
-  if (!job) throw ApiError(404, ErrorCode::not_found, "no sweep \"" + req.matches[1].str() + "\"");
+  if (!job) throw ApiError(ErrorCode::not_found, "no sweep \"" + req.matches[1].str() + "\"");
   return job;
 }
 
@@ -31,7 +31,7 @@ void post_sweep(const httplib::Request& req, httplib::Response& res, RouteContex
   const std::shared_ptr<SweepJob> job = c.sweeps.create(std::move(request.sweep), std::move(labels));
   if (!job) {
     res.set_header("Retry-After", kRetryAfterSeconds);
-    throw ApiError(429, ErrorCode::too_many_requests,
+    throw ApiError(ErrorCode::too_many_requests,
                    "all " + std::to_string(c.sweeps.config().max_kept) +
                        " sweeps kept are still queued or running; delete one or retry later");
   }
@@ -55,7 +55,7 @@ void get_sweep(const httplib::Request& req, httplib::Response& res, RouteContext
 
 void delete_sweep(const httplib::Request& req, httplib::Response& res, RouteContext& c) {
   if (!c.sweeps.erase(req.matches[1].str()))
-    throw ApiError(404, ErrorCode::not_found, "no sweep \"" + req.matches[1].str() + "\"");
+    throw ApiError(ErrorCode::not_found, "no sweep \"" + req.matches[1].str() + "\"");
   res.status = 204;
 }
 

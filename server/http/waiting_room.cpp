@@ -14,12 +14,12 @@ constexpr int kTickMs = 50;  // deadlines are looked at this often
 
 const std::string& timeout_response() {
   static const std::string r =
-      error_response(408, "Request Timeout", ErrorCode::request_timeout, "the request did not arrive in time");
+      error_response(ErrorCode::request_timeout, "Request Timeout", "the request did not arrive in time");
   return r;
 }
 
 const std::string& head_too_large_response() {
-  static const std::string r = error_response(431, "Request Header Fields Too Large", ErrorCode::headers_too_large,
+  static const std::string r = error_response(ErrorCode::headers_too_large, "Request Header Fields Too Large",
                                               "the request line and headers are over 32 KiB or 100 headers");
   return r;
 }

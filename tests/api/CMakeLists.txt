@@ -5,6 +5,7 @@ add_executable(quadlab_api_tests
     test_cli.cpp
     test_compare.cpp
     test_connection_head.cpp
+    test_error_statuses.cpp
     test_hardening_http.cpp
     test_hardening_json.cpp
     test_health.cpp
