@@ -90,7 +90,7 @@ json build() {
     for (char& c : method) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
     paths[std::string(r.path)][method] = operation(r);
   }
-  return {{"openapi", "3.0.3"},
+  return {{"openapi", "3.1.0"},
           {"info",
            {{"title", "quadlab"},
             {"version", version()},

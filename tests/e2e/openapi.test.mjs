@@ -6,7 +6,7 @@
 import { after, before, describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { startServer } from './harness.mjs';
-import { openapiValidator } from './openapi_schema.mjs';
+import { documentErrors, openapiValidator } from './openapi_schema.mjs';
 
 let server;
 let doc;
@@ -79,6 +79,11 @@ async function agree(method, path, body) {
 }
 
 describe('OpenAPI document against real responses', () => {
+  test('the document itself is valid OpenAPI 3.1', async () => {
+    assert.equal(doc.openapi, '3.1.0');
+    assert.deepEqual(await documentErrors(doc), []);
+  });
+
   test('the REST routes, success and error bodies', async () => {
     await call('GET', '/api/health');
     await call('GET', '/api/scenarios');

@@ -1,51 +1,39 @@
-// Turns the server's OpenAPI 3.0 document into JSON Schema (2020-12) that ajv validates with,
-// closing every documented object so a property the server sends but the document does not
-// name is an error, not silently allowed.
+// ajv's JSON Schema 2020-12 dialect over the server's OpenAPI 3.1 document: its schemas are
+// 2020-12 as they stand, so nothing is translated. The tests add one thing, strictness: every
+// documented object is closed, so a property the server sends but the document does not name is
+// an error, not silently allowed.
 //
 //   const validator = await openapiValidator(doc);
 //   validator.validate('SessionView', body)  → [] or a list of ajv error strings
+//   await documentErrors(doc)  → [] when the document itself is valid OpenAPI 3.1
 import { createRequire } from 'node:module';
+import { pathToFileURL } from 'node:url';
 
 const require = createRequire(new URL('../../web/package.json', import.meta.url));
 const Ajv2020 = require('ajv/dist/2020').default;
 
 const PREFIX = '#/components/schemas/';
 
-// OpenAPI 3.0 keywords → JSON Schema: nullable → a null alternative; exclusiveMinimum: true with
-// minimum → exclusiveMinimum: number; example → dropped. `open` leaves the top level unclosed
-// (for a schema used inside an allOf, whose parent closes the union instead).
-function convert(schema, { open = false } = {}) {
-  if (Array.isArray(schema)) return schema.map((s) => convert(s));
+// The schema with unevaluatedProperties: false on each object that does not say otherwise. `open`
+// leaves the top level unclosed (for a schema used inside an allOf, whose parent closes the union).
+function closed(schema, { open = false } = {}) {
+  if (Array.isArray(schema)) return schema.map((s) => closed(s));
   if (schema === null || typeof schema !== 'object') return schema;
   const out = {};
   for (const [key, value] of Object.entries(schema)) {
-    if (key === 'nullable' || key === 'example') continue;
-    if (key === '$ref') out.$ref = value;
-    else if (key === 'properties') out.properties = Object.fromEntries(Object.entries(value).map(([k, v]) => [k, convert(v)]));
-    else if (key === 'allOf') out.allOf = value.map((s) => (s.$ref ? { $ref: `${s.$ref}__open` } : convert(s, { open: true })));
-    else out[key] = convert(value);
-  }
-  if (schema.exclusiveMinimum === true) {
-    out.exclusiveMinimum = schema.minimum;
-    delete out.minimum;
-  }
-  if (schema.exclusiveMaximum === true) {
-    out.exclusiveMaximum = schema.maximum;
-    delete out.maximum;
+    if (key === 'properties') out.properties = Object.fromEntries(Object.entries(value).map(([k, v]) => [k, closed(v)]));
+    else if (key === 'allOf') out.allOf = value.map((s) => (s.$ref ? { $ref: `${s.$ref}__open` } : closed(s, { open: true })));
+    else out[key] = closed(value);
   }
   if (!open && (out.properties || out.allOf) && !('additionalProperties' in out)) out.unevaluatedProperties = false;
-  if (schema.nullable) {
-    if (typeof out.type === 'string') out.type = [out.type, 'null'];
-    else return { anyOf: [{ type: 'null' }, out] };
-  }
   return out;
 }
 
 export function openapiValidator(doc) {
   const schemas = {};
   for (const [name, schema] of Object.entries(doc.components.schemas)) {
-    schemas[name] = convert(schema);
-    schemas[`${name}__open`] = convert(schema, { open: true });
+    schemas[name] = closed(schema);
+    schemas[`${name}__open`] = closed(schema, { open: true });
   }
   const ajv = new Ajv2020({ allErrors: true, strict: false });
   ajv.addSchema({ $id: 'quadlab-openapi', components: { schemas } });
@@ -63,8 +51,15 @@ export function openapiValidator(doc) {
     /** Errors of `value` against an inline schema (a response's schema that is not a $ref). */
     validateInline(schema, value) {
       if (schema.$ref) return this.validate(schema.$ref, value);
-      const check = ajv.compile(convert(schema));
+      const check = ajv.compile(closed(schema));
       return check(value) ? [] : check.errors.map((e) => `${e.instancePath || '/'} ${e.message}`);
     },
   };
+}
+
+/** The document against the OpenAPI 3.1 specification's own schema (@seriousme/openapi-schema-validator). */
+export async function documentErrors(doc) {
+  const { Validator } = await import(pathToFileURL(require.resolve('@seriousme/openapi-schema-validator')).href);
+  const result = await new Validator().validate(structuredClone(doc));
+  return result.valid ? [] : [].concat(result.errors);
 }
