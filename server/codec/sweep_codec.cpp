@@ -5,10 +5,12 @@
 
 #include <cctype>
 #include <set>
+#include <variant>
 
 #include "json_fields.hpp"
 #include "number_format.hpp"
 #include "spec_codec.hpp"
+#include "sweep_row_fields.hpp"
 
 namespace quadlab::server {
 
@@ -201,63 +203,68 @@ json cell_values(const SweepRequest& req, int cell) {
   return out;
 }
 
+// Each field's encoding follows its member's type (sweep_row_fields.hpp).
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+
 json row_to_json(const SweepRow& r) {
-  const auto num = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
-  return {{"cell", r.cell},
-          {"seed", r.seed},
-          {"cost", num(r.cost)},
-          {"max_position_error", num(r.max_position_error)},
-          {"rms_position_error", num(r.rms_position_error)},
-          {"max_abs_u", num(r.max_abs_u)},
-          {"saturated_steps", r.saturated_steps},
-          {"final_error", num(r.final_error)},
-          {"lost", r.lost},
-          {"success", r.success},
-          {"status", name_of(r.status)},
-          {"iterations", r.iterations}};
+  json out = json::object();
+  for (const SweepRowField& field : kSweepRowFields) {
+    out[std::string(field.name)] = std::visit(
+        Overloaded{[&](double SweepRow::*m) { return std::isfinite(r.*m) ? json(r.*m) : json(nullptr); },
+                   [&](SolveStatus SweepRow::*m) { return json(name_of(r.*m)); },
+                   [&](auto m) { return json(r.*m); }},
+        field.member);
+  }
+  return out;
 }
 
 SweepRow row_from_json(const json& v, const std::string& path) {
-  f::expect_object(v, path, {"cell", "seed", "cost", "max_position_error", "rms_position_error", "max_abs_u",
-                             "saturated_steps", "final_error", "lost", "success", "status", "iterations"});
-  for (const char* key : {"cell", "seed", "cost", "max_position_error", "rms_position_error", "max_abs_u",
-                          "saturated_steps", "final_error", "lost", "success", "status", "iterations"})
-    if (!v.contains(key)) throw invalid_field(f::member(path, key), "is required");
+  if (!v.is_object()) throw invalid_field(path, "must be a JSON object");
+  for (const auto& item : v.items()) {
+    bool known = false;
+    for (const SweepRowField& field : kSweepRowFields) known = known || field.name == item.key();
+    if (!known) throw invalid_field(f::member(path, item.key()), "unknown field");
+  }
+  for (const SweepRowField& field : kSweepRowFields)
+    if (!v.contains(field.name)) throw invalid_field(f::member(path, std::string(field.name)), "is required");
   SweepRow r;
-  r.cell = f::integer(v["cell"], f::member(path, "cell"));
-  if (r.cell < 0) throw invalid_field(f::member(path, "cell"), "must be non-negative");
-  r.seed = f::unsigned_integer(v["seed"], f::member(path, "seed"));
-  r.cost = metric_from_json(v["cost"], f::member(path, "cost"));
-  r.max_position_error = metric_from_json(v["max_position_error"], f::member(path, "max_position_error"));
-  r.rms_position_error = metric_from_json(v["rms_position_error"], f::member(path, "rms_position_error"));
-  r.max_abs_u = metric_from_json(v["max_abs_u"], f::member(path, "max_abs_u"));
-  r.saturated_steps = f::integer(v["saturated_steps"], f::member(path, "saturated_steps"));
-  r.final_error = metric_from_json(v["final_error"], f::member(path, "final_error"));
-  r.lost = f::boolean(v["lost"], f::member(path, "lost"));
-  r.success = f::boolean(v["success"], f::member(path, "success"));
-  r.status = f::enum_value<SolveStatus>(v["status"], f::member(path, "status"));
-  r.iterations = f::integer(v["iterations"], f::member(path, "iterations"));
+  for (const SweepRowField& field : kSweepRowFields) {
+    const std::string name(field.name);
+    const std::string at = f::member(path, name);
+    const json& value = v[name];
+    std::visit(Overloaded{[&](int SweepRow::*m) { r.*m = f::integer(value, at); },
+                          [&](std::uint64_t SweepRow::*m) { r.*m = f::unsigned_integer(value, at); },
+                          [&](double SweepRow::*m) { r.*m = metric_from_json(value, at); },
+                          [&](bool SweepRow::*m) { r.*m = f::boolean(value, at); },
+                          [&](SolveStatus SweepRow::*m) { r.*m = f::enum_value<SolveStatus>(value, at); }},
+               field.member);
+    if (name == "cell" && r.cell < 0) throw invalid_field(at, "must be non-negative");
+  }
   return r;
 }
 
 std::string row_to_json_line(const SweepRow& r) { return row_to_json(r).dump(); }
 
 std::string rows_csv_header() {
-  return "cell,seed,cost,max_position_error,rms_position_error,max_abs_u,saturated_steps,final_error,lost,success,status,"
-         "iterations\n";
+  std::string out;
+  for (const SweepRowField& field : kSweepRowFields) (out += out.empty() ? "" : ",") += field.name;
+  return out + '\n';
 }
 
 std::string row_to_csv(const SweepRow& r) {
-  std::string out = std::to_string(r.cell) + ',' + std::to_string(r.seed);
-  for (double x : {r.cost, r.max_position_error, r.rms_position_error, r.max_abs_u}) {
-    out += ',';
-    append_number(out, x);
+  std::string out;
+  for (const SweepRowField& field : kSweepRowFields) {
+    if (!out.empty()) out += ',';
+    std::visit(Overloaded{[&](double SweepRow::*m) { append_number(out, r.*m); },
+                          [&](bool SweepRow::*m) { out += r.*m ? "true" : "false"; },
+                          [&](SolveStatus SweepRow::*m) { out += name_of(r.*m); },
+                          [&](auto m) { out += std::to_string(r.*m); }},
+               field.member);
   }
-  out += ',' + std::to_string(r.saturated_steps) + ',';
-  append_number(out, r.final_error);
-  out += std::string(",") + (r.lost ? "true" : "false") + ',' + (r.success ? "true" : "false") + ',';
-  out += std::string(name_of(r.status)) + ',' + std::to_string(r.iterations) + '\n';
-  return out;
+  return out + '\n';
 }
 
 json cell_aggregate_to_json(const CellAggregate& c) {

@@ -4,6 +4,7 @@
 #include "openapi.hpp"
 
 #include <string>
+#include <variant>
 
 #include "api_error.hpp"
 #include "api_limits.hpp"
@@ -13,6 +14,7 @@
 #include "spec_codec.hpp"
 #include "sweep_codec.hpp"
 #include "sweep_job.hpp"
+#include "sweep_row_fields.hpp"
 
 namespace quadlab::server {
 
@@ -219,16 +221,14 @@ constexpr const char* kSchemas = R"json({
       "aggregates": {"$ref": "#/components/schemas/SweepAggregates"},
       "error": {"type": "string", "description": "failed only"}}},
   "SweepRow": {"type": "object", "description": "one run; null metrics are +∞",
-    "required": ["cell", "seed", "cost", "max_position_error", "rms_position_error", "max_abs_u", "saturated_steps",
-      "final_error", "lost", "success", "status", "iterations"],
-    "properties": {"cell": {"type": "integer"}, "seed": {"type": "integer"},
-      "cost": {"type": ["number", "null"]}, "max_position_error": {"type": ["number", "null"]},
-      "rms_position_error": {"type": ["number", "null"]}, "max_abs_u": {"type": ["number", "null"]},
-      "saturated_steps": {"type": "integer"}, "final_error": {"type": ["number", "null"]},
-      "lost": {"type": "boolean"}, "success": {"type": "boolean"}, "status": {"type": "string"},
-      "iterations": {"type": "integer"}}},
+    "required": [], "properties": {}},
   "SweepRows": {"type": "array", "items": {"$ref": "#/components/schemas/SweepRow"}}
 })json";
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
 
 template <class E>
 nlohmann::json names() {
@@ -265,7 +265,16 @@ void fill_from_code(nlohmann::json& s) {
   prop("SessionRecording", "max_steps")["description"] =
       "steps a recording keeps (" + std::to_string(SessionSettings{}.record_capacity) + " by default)";
   s["SweepState"]["enum"] = names<SweepState>();
-  prop("SweepRow", "status")["enum"] = names<SolveStatus>();
+  for (const SweepRowField& field : kSweepRowFields) {
+    const std::string name(field.name);
+    s["SweepRow"]["required"].push_back(name);
+    prop("SweepRow", name.c_str()) = std::visit(
+        Overloaded{[](double SweepRow::*) { return nlohmann::json{{"type", nlohmann::json::array({"number", "null"})}}; },
+                   [](bool SweepRow::*) { return nlohmann::json{{"type", "boolean"}}; },
+                   [](SolveStatus SweepRow::*) { return nlohmann::json{{"type", "string"}, {"enum", names<SolveStatus>()}}; },
+                   [](auto) { return nlohmann::json{{"type", "integer"}}; }},
+        field.member);
+  }
   for (std::string_view metric : names_of<SweepMetric>()) {
     prop("SweepCell", std::string(metric).c_str()) = {{"$ref", "#/components/schemas/SweepSummary"}};
     s["SweepCell"]["required"].push_back(std::string(metric));
