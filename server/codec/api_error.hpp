@@ -19,11 +19,12 @@ enum class ErrorCode {
 struct ApiError : std::runtime_error {
   // The status is the code's (kErrorStatuses, below).
   ApiError(ErrorCode code, std::string message, std::string field = {});
-  // For http_error, whose status is whatever the HTTP library answered.
+  // A status known only at run time (what httplib answered itself), or an error passed on
+  // unchanged under another field.
   ApiError(int status, ErrorCode code, std::string message, std::string field = {})
       : std::runtime_error(message), status(status), code(code), field(std::move(field)) {}
 
-  int status;          // HTTP status: the code's in kErrorStatuses (any for http_error)
+  int status;          // HTTP status: the code's in kErrorStatuses, but for what httplib answered
   ErrorCode code;
   std::string field;   // "controller.R[1]"; empty when no single field is at fault
 };
