@@ -21,6 +21,7 @@ add_executable(quadlab_api_tests
     test_sessions_stream.cpp
     test_static.cpp
     test_sweep_cli.cpp
+    test_sweep_rows.cpp
     test_sweeps.cpp
     test_tsan_httplib_statics.cpp
     test_validation.cpp
