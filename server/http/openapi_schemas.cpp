@@ -1,16 +1,20 @@
 // The schemas of docs/API.md, written as JSON: easier to hold next to the contract than builder
-// calls. tests/api/test_openapi.cpp checks that every $ref resolves.
+// calls. OpenAPI 3.1, so they are plain JSON Schema 2020-12 (null is a type, exclusiveMinimum a
+// number) and any 2020-12 validator reads them as they are. tests/api/test_openapi.cpp checks that every $ref resolves.
 #include "openapi.hpp"
 
 #include <string>
+#include <variant>
 
 #include "api_error.hpp"
+#include "api_limits.hpp"
 #include "live_limits.hpp"
 #include "quadlab/scenarios.hpp"
 #include "session_types.hpp"
 #include "spec_codec.hpp"
 #include "sweep_codec.hpp"
 #include "sweep_job.hpp"
+#include "sweep_row_fields.hpp"
 
 namespace quadlab::server {
 
@@ -21,20 +25,20 @@ constexpr const char* kSchemas = R"json({
     "required": ["code", "message", "field"], "properties": {
       "code": {"type": "string"},
       "message": {"type": "string"},
-      "field": {"type": "string", "nullable": true, "example": "controller.R[1]"}}}}},
+      "field": {"type": ["string", "null"], "examples": ["controller.R[1]"]}}}}},
   "Vec6": {"type": "array", "items": {"type": "number"}, "minItems": 6, "maxItems": 6,
     "description": "[x, vx, y, vy, theta, omega]"},
   "Vec2": {"type": "array", "items": {"type": "number"}, "minItems": 2, "maxItems": 2,
     "description": "[u1, u2], N"},
   "Matrix": {"type": "array", "items": {"type": "array", "items": {"type": "number"}}, "description": "row-major"},
-  "ThrustLimit": {"nullable": true, "oneOf": [{"type": "number"}, {"type": "array", "minItems": 2, "maxItems": 2,
-    "items": {"type": "number", "nullable": true}}], "description": "null: no limit; a number: both rotors"},
+  "ThrustLimit": {"oneOf": [{"type": "null"}, {"type": "number"}, {"type": "array", "minItems": 2, "maxItems": 2,
+    "items": {"type": ["number", "null"]}}], "description": "null: no limit; a number: both rotors"},
   "Model": {"type": "object", "additionalProperties": false, "properties": {
-    "mass": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
-    "inertia": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
-    "arm": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
+    "mass": {"type": "number", "exclusiveMinimum": 0},
+    "inertia": {"type": "number", "exclusiveMinimum": 0},
+    "arm": {"type": "number", "exclusiveMinimum": 0},
     "gravity": {"type": "number", "minimum": 0},
-    "dt": {"type": "number", "exclusiveMinimum": true, "minimum": 0, "maximum": 1},
+    "dt": {"type": "number", "exclusiveMinimum": 0, "maximum": 1},
     "integrator": {"type": "string"}}},
   "Segment": {"type": "object", "additionalProperties": false, "required": ["from", "to", "Q"], "properties": {
     "from": {"type": "integer", "minimum": 0}, "to": {"type": "integer"},
@@ -42,16 +46,16 @@ constexpr const char* kSchemas = R"json({
   "Reference": {"type": "object", "additionalProperties": false, "properties": {
     "type": {"type": "string"},
     "target": {"$ref": "#/components/schemas/Vec6"},
-    "radius": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
+    "radius": {"type": "number", "exclusiveMinimum": 0},
     "period_steps": {"type": "integer", "minimum": 1}, "theta": {"type": "number"}}},
   "Controller": {"type": "object", "additionalProperties": false, "properties": {
     "type": {"type": "string"},
     "Q": {"$ref": "#/components/schemas/Vec6"}, "R": {"$ref": "#/components/schemas/Vec2"},
     "schedule": {"type": "array", "items": {"$ref": "#/components/schemas/Segment"}},
     "u_min": {"$ref": "#/components/schemas/ThrustLimit"}, "u_max": {"$ref": "#/components/schemas/ThrustLimit"},
-    "max_iterations": {"type": "integer", "minimum": 1, "maximum": 1000,
+    "max_iterations": {"type": "integer", "minimum": 1,
       "description": "iLQR; horizon × max_iterations must stay within the work budget"},
-    "tolerance": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
+    "tolerance": {"type": "number", "exclusiveMinimum": 0},
     "initial_controls": {"type": "string"},
     "mpc": {"$ref": "#/components/schemas/MpcSettings"}}},
   "MpcSettings": {"type": "object", "additionalProperties": false,
@@ -59,7 +63,7 @@ constexpr const char* kSchemas = R"json({
     "properties": {
       "horizon": {"type": "integer", "minimum": 0, "description": "steps in the window; 0: to the end (shrinking)"},
       "replan_every": {"type": "integer", "minimum": 1, "description": "steps between re-solves"},
-      "max_iterations": {"type": "integer", "minimum": 1, "maximum": 1000,
+      "max_iterations": {"type": "integer", "minimum": 1,
         "description": "iLQR iterations per warm re-solve (the first solve uses controller.max_iterations)"},
       "delay_steps": {"type": "integer", "minimum": 0,
         "description": "whole runs: a re-solve decided at step n starts from the state predicted at n + delay_steps and takes effect there"}}},
@@ -69,7 +73,7 @@ constexpr const char* kSchemas = R"json({
   "Spec": {"type": "object", "additionalProperties": false, "properties": {
     "scenario": {"type": "string"},
     "model": {"$ref": "#/components/schemas/Model"},
-    "horizon": {"type": "integer", "minimum": 1, "maximum": 100000},
+    "horizon": {"type": "integer", "minimum": 1},
     "initial_state": {"$ref": "#/components/schemas/Vec6"},
     "reference": {"$ref": "#/components/schemas/Reference"},
     "controller": {"$ref": "#/components/schemas/Controller"},
@@ -77,7 +81,7 @@ constexpr const char* kSchemas = R"json({
     "on_end": {"type": "string"}}},
   "SpecPatch": {"allOf": [{"$ref": "#/components/schemas/Spec"}],
     "description": "Any subset of a Spec; merges over the defaults of `scenario` (default hover)."},
-  "OpenApiDocument": {"type": "object", "description": "An OpenAPI 3.0 document"},
+  "OpenApiDocument": {"type": "object", "description": "An OpenAPI 3.1 document"},
   "Health": {"type": "object", "properties": {"status": {"type": "string"}, "version": {"type": "string"},
     "sessions": {"type": "integer"}}},
   "ScenarioList": {"type": "object", "properties": {"scenarios": {"type": "array", "items": {"type": "object",
@@ -114,16 +118,16 @@ constexpr const char* kSchemas = R"json({
       "description": "added to (vx, vy, omega)"}}},
   "CompareRequest": {"type": "object", "additionalProperties": false, "required": ["variants"], "properties": {
     "base": {"$ref": "#/components/schemas/SpecPatch"},
-    "variants": {"type": "array", "minItems": 1, "maxItems": 8, "items": {"type": "object",
+    "variants": {"type": "array", "minItems": 1, "items": {"type": "object",
       "additionalProperties": false, "required": ["name"], "properties": {
-        "name": {"type": "string", "minLength": 1, "maxLength": 64},
+        "name": {"type": "string", "minLength": 1},
         "patch": {"$ref": "#/components/schemas/SpecPatch"}}}}}},
   "ComparisonRow": {"type": "object", "required": ["name", "cost", "max_position_error", "rms_position_error",
       "max_abs_u", "saturated_steps", "settle_time"], "properties": {
-    "name": {"type": "string"}, "cost": {"type": "number", "nullable": true},
-    "max_position_error": {"type": "number", "nullable": true}, "rms_position_error": {"type": "number", "nullable": true},
-    "max_abs_u": {"type": "number", "nullable": true}, "saturated_steps": {"type": "integer"},
-    "settle_time": {"type": "number", "nullable": true,
+    "name": {"type": "string"}, "cost": {"type": ["number", "null"]},
+    "max_position_error": {"type": ["number", "null"]}, "rms_position_error": {"type": ["number", "null"]},
+    "max_abs_u": {"type": ["number", "null"]}, "saturated_steps": {"type": "integer"},
+    "settle_time": {"type": ["number", "null"],
       "description": "s: from then on the position error stays within 0.1 m; null if it ends outside"}}},
   "Comparison": {"type": "object", "required": ["pushes", "runs", "table"], "properties": {
     "pushes": {"type": "array", "items": {"$ref": "#/components/schemas/Push"}},
@@ -162,12 +166,12 @@ constexpr const char* kSchemas = R"json({
     "plan_revision": {"type": "integer", "description": "the revision the flying plan answers"},
     "realtime_factor": {"type": "number", "description": "simulated over wall time in the last ~1 s window; 0 while paused"},
     "tracking": {"type": "string", "description": "on_plan, off_plan (more than 0.5 m from the flying plan) or lost (more than 6 m from the plan or the reference, a full turn from the reference attitude, or out of the state range)"},
-    "tracking_error": {"type": "number", "nullable": true, "description": "m, position error from the flying plan at the last step"},
+    "tracking_error": {"type": ["number", "null"], "description": "m, position error from the flying plan at the last step"},
     "streams": {"type": "integer", "description": "open event streams"},
     "solves": {"type": "object", "description": "re-solves since the session started",
       "properties": {"started": {"type": "integer"}, "completed": {"type": "integer"},
         "superseded": {"type": "integer"}, "failed": {"type": "integer"}}},
-    "last_solve": {"type": "object", "nullable": true, "properties": {"status": {"type": "string"},
+    "last_solve": {"type": ["object", "null"], "properties": {"status": {"type": "string"},
       "iterations": {"type": "integer"}, "solve_ms": {"type": "number"}, "cost": {"type": "number"}}}}},
   "SessionRecording": {"type": "object",
     "required": ["count", "total_steps", "truncated", "max_steps", "n", "t", "z", "u", "z_des"],
@@ -178,7 +182,7 @@ constexpr const char* kSchemas = R"json({
       "truncated": {"type": "boolean", "description": "the run is longer than max_steps: only its first max_steps steps are here"},
       "max_steps": {"type": "integer", "description": "steps a recording keeps"},
       "n": {"type": "array", "items": {"type": "integer"}},
-      "t": {"type": "array", "items": {"type": "number", "nullable": true}, "description": "s"},
+      "t": {"type": "array", "items": {"type": ["number", "null"]}, "description": "s"},
       "z": {"type": "array", "items": {"$ref": "#/components/schemas/Vec6"}},
       "u": {"type": "array", "items": {"$ref": "#/components/schemas/Vec2"}},
       "z_des": {"type": "array", "items": {"$ref": "#/components/schemas/Vec6"}}}},
@@ -192,16 +196,16 @@ constexpr const char* kSchemas = R"json({
         "additionalProperties": {"type": "array", "minItems": 1}},
       "seeds": {"oneOf": [{"type": "integer", "minimum": 1}, {"type": "array", "minItems": 1, "uniqueItems": true,
         "items": {"type": "integer", "minimum": 0}}], "description": "a count n (seeds 1..n) or the list of disturbance seeds"},
-      "success_tolerance": {"type": "number", "exclusiveMinimum": true, "minimum": 0},
-      "lost_distance": {"type": "number", "exclusiveMinimum": true, "minimum": 0}}},
+      "success_tolerance": {"type": "number", "exclusiveMinimum": 0},
+      "lost_distance": {"type": "number", "exclusiveMinimum": 0}}},
   "SweepState": {"type": "string"},
   "SweepCreated": {"type": "object", "required": ["id", "state", "runs", "cells", "url", "events_url", "rows_url"],
     "properties": {"id": {"type": "string"}, "state": {"$ref": "#/components/schemas/SweepState"},
       "runs": {"type": "integer"}, "cells": {"type": "integer"}, "url": {"type": "string"},
       "events_url": {"type": "string"}, "rows_url": {"type": "string"}}},
   "SweepSummary": {"type": "object", "required": ["mean", "p50", "p95", "max"], "description": "null: +∞ (a run blew up)",
-    "properties": {"mean": {"type": "number", "nullable": true}, "p50": {"type": "number", "nullable": true},
-      "p95": {"type": "number", "nullable": true}, "max": {"type": "number", "nullable": true}}},
+    "properties": {"mean": {"type": ["number", "null"]}, "p50": {"type": ["number", "null"]},
+      "p95": {"type": ["number", "null"]}, "max": {"type": ["number", "null"]}}},
   "SweepCell": {"type": "object", "required": ["cell", "runs", "lost", "successes", "success_rate", "values"],
     "properties": {"cell": {"type": "integer"}, "runs": {"type": "integer"}, "lost": {"type": "integer"},
       "successes": {"type": "integer"}, "success_rate": {"type": "number"},
@@ -217,16 +221,14 @@ constexpr const char* kSchemas = R"json({
       "aggregates": {"$ref": "#/components/schemas/SweepAggregates"},
       "error": {"type": "string", "description": "failed only"}}},
   "SweepRow": {"type": "object", "description": "one run; null metrics are +∞",
-    "required": ["cell", "seed", "cost", "max_position_error", "rms_position_error", "max_abs_u", "saturated_steps",
-      "final_error", "lost", "success", "status", "iterations"],
-    "properties": {"cell": {"type": "integer"}, "seed": {"type": "integer"},
-      "cost": {"type": "number", "nullable": true}, "max_position_error": {"type": "number", "nullable": true},
-      "rms_position_error": {"type": "number", "nullable": true}, "max_abs_u": {"type": "number", "nullable": true},
-      "saturated_steps": {"type": "integer"}, "final_error": {"type": "number", "nullable": true},
-      "lost": {"type": "boolean"}, "success": {"type": "boolean"}, "status": {"type": "string"},
-      "iterations": {"type": "integer"}}},
+    "required": [], "properties": {}},
   "SweepRows": {"type": "array", "items": {"$ref": "#/components/schemas/SweepRow"}}
 })json";
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
 
 template <class E>
 nlohmann::json names() {
@@ -249,6 +251,10 @@ void fill_from_code(nlohmann::json& s) {
   prop("Spec", "scenario")["enum"] = scenario_names;
   prop("Spec", "on_end")["enum"] = names<OnEnd>();
   prop("Spec", "horizon")["maximum"] = kMaxHorizon;
+  prop("Controller", "max_iterations")["maximum"] = kMaxIlqrIterations;
+  prop("MpcSettings", "max_iterations")["maximum"] = kMaxIlqrIterations;
+  prop("CompareRequest", "variants")["maxItems"] = kMaxCompareVariants;
+  prop("CompareRequest", "variants")["items"]["properties"]["name"]["maxLength"] = kMaxVariantName;
   for (const char* key : {"horizon", "replan_every", "delay_steps"}) prop("MpcSettings", key)["maximum"] = kMaxHorizon;
   prop("SolverReport", "status")["enum"] = names<SolveStatus>();
   prop("LqrSolution", "status")["enum"] = names<SolveStatus>();
@@ -259,7 +265,16 @@ void fill_from_code(nlohmann::json& s) {
   prop("SessionRecording", "max_steps")["description"] =
       "steps a recording keeps (" + std::to_string(SessionSettings{}.record_capacity) + " by default)";
   s["SweepState"]["enum"] = names<SweepState>();
-  prop("SweepRow", "status")["enum"] = names<SolveStatus>();
+  for (const SweepRowField& field : kSweepRowFields) {
+    const std::string name(field.name);
+    s["SweepRow"]["required"].push_back(name);
+    prop("SweepRow", name.c_str()) = std::visit(
+        Overloaded{[](double SweepRow::*) { return nlohmann::json{{"type", nlohmann::json::array({"number", "null"})}}; },
+                   [](bool SweepRow::*) { return nlohmann::json{{"type", "boolean"}}; },
+                   [](SolveStatus SweepRow::*) { return nlohmann::json{{"type", "string"}, {"enum", names<SolveStatus>()}}; },
+                   [](auto) { return nlohmann::json{{"type", "integer"}}; }},
+        field.member);
+  }
   for (std::string_view metric : names_of<SweepMetric>()) {
     prop("SweepCell", std::string(metric).c_str()) = {{"$ref", "#/components/schemas/SweepSummary"}};
     s["SweepCell"]["required"].push_back(std::string(metric));
