@@ -1,7 +1,7 @@
 #pragma once
 // iLQR (Li & Todorov 2004) with Levenberg–Marquardt regularisation of Quu and, when the problem
 // has thrust limits, the box-constrained backward pass of control-limited DDP (Tassa, Mansard &
-// Todorov 2014). One iteration: linearize → the TV-LQR sweep of riccati.hpp → line search.
+// Todorov 2014). One iteration: linearize → the backward Riccati sweep of riccati.hpp → line search.
 // The stages are named as in Crocoddyl's SolverDDP.
 #include <chrono>
 #include <cmath>
@@ -262,37 +262,32 @@ class IlqrSolver {
     }
   }
 
+  // The one sweep of riccati.hpp. On the Euler path its stages are formed as it reaches them,
+  // A, B from the rollout's sinθ, cosθ (no stage array); otherwise from stages_.
   SweepResult backwardPass() {
     const Problem& p = *problem_;
-    const bool limited = p.limited();
     Value V_N;
     V_N.Vxx = p.terminal_hessian();
     V_N.Vx = p.terminal_gradient(sol_.z[N_]);
     if constexpr (kHasEulerPath) {
       if (euler_) {
-        // The sweep with each stage's A, B and cost derivatives formed in place (no stage array).
+        // R and the open bounds once a sweep: cost_terms per stage made the flip 15% slower.
         const Mat2 R = p.r.asDiagonal();
-        SweepResult result;
-        Value V = V_N;
         const Vec2 no_min = Vec2::Constant(-INFINITY), no_max = Vec2::Constant(INFINITY);
-        for (int n = N_ - 1; n >= 0; --n) {
+        const auto stage_at = [&](int n) {
           const Vec2& u = sol_.u[n];
-          const EulerJacobians AB = dynamics_.euler_jacobians(u, sc_[n]);
-          const Vec6 lz = p.q[n].cwiseProduct(sol_.z[n] - p.z_des[n]);
-          const Vec2 lu = p.r.cwiseProduct(u - p.u_ref);
-          const Vec2 du_min = limited ? Vec2(p.u_min - u) : no_min;
-          const Vec2 du_max = limited ? Vec2(p.u_max - u) : no_max;
-          if (!euler_riccati_step(AB, p.q[n], lz, R, lu, nullptr, mu_, limited, du_min, du_max, V, sol_.K[n],
-                                  sol_.k[n], result)) {
-            result.ok = false;
-            result.failed_stage = n;
-            return result;
-          }
-        }
-        return result;
+          return EulerLqStage{.AB = dynamics_.euler_jacobians(u, sc_[n]),
+                              .q = p.q[n],
+                              .lz = p.q[n].cwiseProduct(sol_.z[n] - p.z_des[n]),
+                              .R = R,
+                              .lu = p.r.cwiseProduct(u - p.u_ref),
+                              .du_min = limited_ ? Vec2(p.u_min - u) : no_min,
+                              .du_max = limited_ ? Vec2(p.u_max - u) : no_max};
+        };
+        return riccati_sweep(N_, stage_at, V_N, mu_, limited_, sol_.K, sol_.k);
       }
     }
-    return riccati_sweep(stages_, V_N, mu_, limited, sol_.K, sol_.k);
+    return riccati_sweep(stages_, V_N, mu_, limited_, sol_.K, sol_.k);
   }
 
   // Tassa's schedule: μ grows (and shrinks) geometrically with an accelerating factor δ.
@@ -329,7 +324,7 @@ class IlqrSolver {
   double delta_ = 1.0;
   bool linearized_ = false;  // stages_ (dense path) describe the current trajectory
   bool costs_nonnegative_ = true;
-  bool limited_ = false;  // the problem has a thrust box: the forward pass clamps
+  bool limited_ = false;  // the problem has a thrust box: the forward pass clamps, the sweep is boxed
   std::vector<LqStage> stages_;  // dense path only
   std::vector<Vec6> z_new_;
   std::vector<Vec2> u_new_;

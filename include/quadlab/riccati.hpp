@@ -1,9 +1,12 @@
 #pragma once
-// The one backward Riccati sweep that both TV-LQR tracking and iLQR's backward pass use.
-// Each stage is a linear-quadratic problem in deviation coordinates (δz, δu):
+// The one backward Riccati sweep, riccati_sweep, that TV-LQR tracking and iLQR's backward pass
+// both run. Each stage is a linear-quadratic problem in deviation coordinates (δz, δu):
 //   stage cost  ½ δzᵀ diag(q) δz + lzᵀ δz + ½ δuᵀ R δu + luᵀ δu
 //   dynamics    δz₊ = A δz + B δu + c      (c: the defect of a reference that is not flyable)
-// and the sweep returns the affine policy δu = K δz + k at every stage.
+// and the sweep returns the affine policy δu = K δz + k at every stage. It asks a stage provider
+// for each stage and takes one riccati_step per stage type: a dense LqStage (any A, B), or an
+// EulerLqStage, the Euler quadrotor's A, B in closed form, which the caller forms as the sweep
+// reaches it (no stage array). Both steps compute the same Q-function, gains and value update.
 #include <span>
 
 #include "quadlab/box_qp.hpp"
@@ -135,15 +138,17 @@ inline bool riccati_step(const LqStage& s, Value& V, double mu, bool boxed, Mat2
 // One step back on the Euler quadrotor, all products with A and B in closed form, in place in V.
 // A = I + sparse: dt at (x, vx), (y, vy), (θ, ω) and A_vx_theta, A_vy_theta in column θ; B has
 // the rows vx: (B_vx, B_vx), vy: (B_vy, B_vy), ω: (B_omega, −B_omega) (model.hpp,
-// EulerJacobians). c is the defect, or nullptr for none.
+// EulerJacobians). The caller forms the stage as the sweep reaches it.
 //
 // Scalar code on purpose: every entry of V is written and read one double at a time. Mixing
 // scalar writes with the 2-wide reads of Eigen's column expressions (the row operations of AᵀM,
 // the mirrored triangle) stalled each stage on failed store-to-load forwarding.
-[[gnu::always_inline]] inline bool euler_riccati_step(const EulerJacobians& J, const Vec6& q, const Vec6& lz,
-                                                      const Mat2& R, const Vec2& lu, const Vec6* c, double mu,
-                                                      bool boxed, const Vec2& du_min, const Vec2& du_max, Value& V,
-                                                      Mat26& K, Vec2& k, SweepResult& acc) {
+[[gnu::always_inline]] inline bool riccati_step(const EulerLqStage& s, Value& V, double mu, bool boxed, Mat26& K,
+                                                Vec2& k, SweepResult& acc) {
+  const EulerJacobians& J = s.AB;
+  const Vec6 *c = s.affine ? &s.c : nullptr, &q = s.q, &lz = s.lz;
+  const Mat2& R = s.R;
+  const Vec2 &lu = s.lu, &du_min = s.du_min, &du_max = s.du_max;
   const double h = J.dt, a1 = J.A_vx_theta, a2 = J.A_vy_theta, bx = J.B_vx, by = J.B_vy, bw = J.B_omega;
   Mat6& P = V.Vxx;
   // Quu = BᵀP B + R, from the six entries of P that B touches.
@@ -257,16 +262,14 @@ inline bool riccati_step(const LqStage& s, Value& V, double mu, bool boxed, Mat2
   return true;
 }
 
-inline bool riccati_step(const EulerLqStage& s, Value& V, double mu, bool boxed, Mat26& K, Vec2& k, SweepResult& acc) {
-  return euler_riccati_step(s.AB, s.q, s.lz, s.R, s.lu, s.affine ? &s.c : nullptr, mu, boxed, s.du_min, s.du_max, V,
-                            K, k, acc);
-}
-
-// The full sweep from the terminal value V_N back to stage 0, filling K[n], k[n] for n < N.
-// stage_at(n) returns stage n (an LqStage from an array, or an EulerLqStage built on the fly).
+// The sweep from the terminal value V_N back to stage 0, filling K[n], k[n] for n < N. The stage
+// provider stage_at(n) returns stage n: an LqStage from an array, or an EulerLqStage formed on
+// the fly. Always inlined, like the two hand-written loops it replaced: the provider's arithmetic
+// then meets the step's as it did there (the same FMA contractions under -march=x86-64-v3, so the
+// same results bit for bit), and an EulerLqStage stays in registers.
 template <class StageAt>
-inline SweepResult riccati_sweep(int N, StageAt&& stage_at, const Value& V_N, double mu, bool boxed,
-                                 std::span<Mat26> K, std::span<Vec2> k) {
+[[gnu::always_inline]] inline SweepResult riccati_sweep(int N, StageAt&& stage_at, const Value& V_N, double mu,
+                                                        bool boxed, std::span<Mat26> K, std::span<Vec2> k) {
   SweepResult result;
   Value V = V_N;
   for (int n = N - 1; n >= 0; --n) {

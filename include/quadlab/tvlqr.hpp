@@ -2,8 +2,9 @@
 // Time-varying LQR tracking (§3): linearise along the reference (z_des,n, u*), then one backward
 // Riccati sweep in error coordinates z̄ = z − z_des,n, ū = u − u*. A reference that is not exactly
 // flyable (the circle at θ = 0) leaves a defect c_n = F(z_des,n, u*) − z_des,n+1, which gives the
-// affine term: ū = K_n z̄ + k_n. On the Euler quadrotor the stages are formed in closed form
-// inside the sweep (riccati.hpp, euler_riccati_step); any other model takes the dense sweep.
+// affine term: ū = K_n z̄ + k_n. On the Euler quadrotor the sweep's stage provider forms each
+// stage in closed form as the sweep reaches it (riccati.hpp, EulerLqStage); any other model
+// gives the same sweep an array of dense stages.
 #include <vector>
 
 #include "quadlab/problem.hpp"
@@ -25,7 +26,7 @@ TvlqrSolution tvlqr(const Dynamics& dynamics, const Problem& p) {
   TvlqrSolution sol;
   sol.K.assign(N, Mat26::Zero());
   sol.k.assign(N, Vec2::Zero());
-  // The Euler quadrotor: each stage's A, B and defect in closed form inside the sweep (no stage array).
+  // The Euler quadrotor: each stage's A, B and defect in closed form as the sweep reaches it.
   if constexpr (requires(const Dynamics& d, const Vec6& z, const Vec2& u, SinCos sc) {
                   d.is_euler();
                   d.euler_step(z, u, sc);
@@ -33,19 +34,12 @@ TvlqrSolution tvlqr(const Dynamics& dynamics, const Problem& p) {
                 }) {
     if (dynamics.is_euler()) {
       const Mat2 R = p.r.asDiagonal();
-      const Vec6 zero6 = Vec6::Zero();
-      const Vec2 zero2 = Vec2::Zero(), no_min = Vec2::Constant(-INFINITY), no_max = Vec2::Constant(INFINITY);
-      SweepResult result;
-      Value V = V_N;
-      for (int n = N - 1; n >= 0; --n) {
+      const auto stage_at = [&](int n) {
         const SinCos sc = sincos_theta(p.z_des[n]);
-        const EulerJacobians AB = dynamics.euler_jacobians(p.u_ref, sc);
-        const Vec6 c = dynamics.euler_step(p.z_des[n], p.u_ref, sc) - p.z_des[n + 1];
-        if (!euler_riccati_step(AB, p.q[n], zero6, R, zero2, &c, 0.0, false, no_min, no_max, V, sol.K[n], sol.k[n],
-                                result))
-          return sol;
-      }
-      sol.ok = true;
+        return EulerLqStage{.AB = dynamics.euler_jacobians(p.u_ref, sc), .q = p.q[n], .R = R, .affine = true,
+                            .c = dynamics.euler_step(p.z_des[n], p.u_ref, sc) - p.z_des[n + 1]};
+      };
+      sol.ok = riccati_sweep(N, stage_at, V_N, 0.0, false, sol.K, sol.k).ok;
       return sol;
     }
   }
