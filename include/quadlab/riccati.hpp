@@ -135,6 +135,87 @@ inline bool riccati_step(const LqStage& s, Value& V, double mu, bool boxed, Mat2
   return gains_and_value(Q.Qxx, Q.Qxu, Q.Quu, Q.Qx, Q.Qu, mu, boxed, s.du_min, s.du_max, V, K, k, acc);
 }
 
+namespace detail {
+
+// The Euler step's gains (riccati_step below): k and the rows K0, K1 of K from S = Quu + μI, Qu
+// and the columns of Qxu. A positive definite S (the usual case) solves the box QP in closed form
+// with the S⁻¹ that the gain then reuses; otherwise box_qp decides whether the free set alone is
+// still convex.
+[[gnu::always_inline]] inline bool euler_gains(const Mat2& S, double Qu0, double Qu1, const double (&Qxu0)[6],
+                                               const double (&Qxu1)[6], bool boxed, const Vec2& du_min,
+                                               const Vec2& du_max, Vec2& k, double (&K0)[6], double (&K1)[6]) {
+  const Vec2 Qu(Qu0, Qu1);
+  Mat2 S_inv;
+  bool full = true;
+  if (!boxed) {
+    if (!spd_inverse(S, S_inv)) return false;
+    k[0] = -(S_inv(0, 0) * Qu0 + S_inv(0, 1) * Qu1);
+    k[1] = -(S_inv(1, 0) * Qu0 + S_inv(1, 1) * Qu1);
+  } else {
+    BoxQpResult qp;
+    const bool convex = spd_inverse(S, S_inv);
+    if (convex) {
+      box_qp_convex(S, S_inv, Qu, du_min, du_max, qp);
+    } else {
+      qp = box_qp(S, Qu, du_min, du_max, k);
+      if (!qp.ok) return false;
+    }
+    k = qp.x;
+    full = qp.free[0] && qp.free[1] && convex;
+    if (!full) {  // a clamped control does not respond to δz to first order
+      const double f0 = qp.free[0] ? -1.0 / S(0, 0) : 0.0, f1 = qp.free[1] ? -1.0 / S(1, 1) : 0.0;
+      for (int j = 0; j < 6; ++j) {
+        K0[j] = f0 * Qxu0[j];
+        K1[j] = f1 * Qxu1[j];
+      }
+    }
+  }
+  if (full) {
+    for (int j = 0; j < 6; ++j) {
+      K0[j] = -(S_inv(0, 0) * Qxu0[j] + S_inv(0, 1) * Qxu1[j]);
+      K1[j] = -(S_inv(1, 0) * Qxu0[j] + S_inv(1, 1) * Qxu1[j]);
+    }
+  }
+  return true;
+}
+
+// The Euler step's value update, in place in V; M = Vxx A by columns (M[j][i] = (Vxx A)(i, j)).
+[[gnu::always_inline]] inline void euler_value(const EulerJacobians& J, const Vec6& q, const double (&M)[6][6],
+                                               const double (&Qx)[6], const double (&Qxu0)[6],
+                                               const double (&Qxu1)[6], double mu, const Vec2& k,
+                                               const double (&K0)[6], const double (&K1)[6], Value& V) {
+  const double h = J.dt, a1 = J.A_vx_theta, a2 = J.A_vy_theta;
+  Mat6& P = V.Vxx;
+  // Qxx = AᵀM + diag(q), the upper triangle: (AᵀM)(i, j) = M(i, j) + Σ A(k, i) M(k, j) over k ≠ i.
+  const auto AtM = [&](int i, int j) {
+    const double* m = M[j];
+    switch (i) {
+      case kVx: return m[kVx] + h * m[kX];
+      case kVy: return m[kVy] + h * m[kY];
+      case kTheta: return m[kTheta] + a1 * m[kVx] + a2 * m[kVy];
+      case kOmega: return m[kOmega] + h * m[kTheta];
+      default: return m[i];
+    }
+  };
+  // Value update: Tassa's Qx + KᵀQuu k + KᵀQu + Quxᵀk reduces exactly to Qx + (Qux − μK)ᵀk, and
+  // likewise Vxx = Qxx + (Qux − μK)ᵀK, computed on the upper triangle and mirrored.
+  double W0[6], W1[6];
+  for (int j = 0; j < 6; ++j) {
+    W0[j] = Qxu0[j] - mu * K0[j];
+    W1[j] = Qxu1[j] - mu * K1[j];
+  }
+  for (int i = 0; i < 6; ++i) V.Vx[i] = Qx[i] + W0[i] * k[0] + W1[i] * k[1];
+  for (int j = 0; j < 6; ++j) {
+    for (int i = 0; i <= j; ++i) {
+      const double x = AtM(i, j) + (i == j ? q[i] : 0.0) + W0[i] * K0[j] + W1[i] * K1[j];
+      P(i, j) = x;
+      P(j, i) = x;
+    }
+  }
+}
+
+}  // namespace detail
+
 // One step back on the Euler quadrotor, all products with A and B in closed form, in place in V.
 // A = I + sparse: dt at (x, vx), (y, vy), (θ, ω) and A_vx_theta, A_vy_theta in column θ; B has
 // the rows vx: (B_vx, B_vx), vy: (B_vy, B_vy), ω: (B_omega, −B_omega) (model.hpp,
@@ -188,71 +269,13 @@ inline bool riccati_step(const LqStage& s, Value& V, double mu, bool boxed, Mat2
     Qxu0[j] = beta + gamma;
     Qxu1[j] = beta - gamma;
   }
-  // Qxx = AᵀM + diag(q), the upper triangle: (AᵀM)(i, j) = M(i, j) + Σ A(k, i) M(k, j) over k ≠ i.
-  const auto AtM = [&](int i, int j) {
-    const double* m = M[j];
-    switch (i) {
-      case kVx: return m[kVx] + h * m[kX];
-      case kVy: return m[kVy] + h * m[kY];
-      case kTheta: return m[kTheta] + a1 * m[kVx] + a2 * m[kVy];
-      case kOmega: return m[kOmega] + h * m[kTheta];
-      default: return m[i];
-    }
-  };
   // Gains. With S = Quu + μI the gain solves S k = −Qu, S K = −Qux (on the free rows; zero rows
   // where clamped).
   Mat2 S;
   S << Quu00 + mu, Quu01, Quu10, Quu11 + mu;
-  const Vec2 Qu(Qu0, Qu1);
   double K0[6], K1[6];
-  Mat2 S_inv;
-  bool full = true;
-  if (!boxed) {
-    if (!spd_inverse(S, S_inv)) return false;
-    k[0] = -(S_inv(0, 0) * Qu0 + S_inv(0, 1) * Qu1);
-    k[1] = -(S_inv(1, 0) * Qu0 + S_inv(1, 1) * Qu1);
-  } else {
-    // S positive definite (the usual case): the box QP in closed form with this S⁻¹, which the
-    // gain then reuses; otherwise box_qp decides whether the free set alone is still convex.
-    BoxQpResult qp;
-    const bool convex = spd_inverse(S, S_inv);
-    if (convex) {
-      detail::box_qp_convex(S, S_inv, Qu, du_min, du_max, qp);
-    } else {
-      qp = box_qp(S, Qu, du_min, du_max, k);
-      if (!qp.ok) return false;
-    }
-    k = qp.x;
-    full = qp.free[0] && qp.free[1] && convex;
-    if (!full) {  // a clamped control does not respond to δz to first order
-      const double f0 = qp.free[0] ? -1.0 / S(0, 0) : 0.0, f1 = qp.free[1] ? -1.0 / S(1, 1) : 0.0;
-      for (int j = 0; j < 6; ++j) {
-        K0[j] = f0 * Qxu0[j];
-        K1[j] = f1 * Qxu1[j];
-      }
-    }
-  }
-  if (full) {
-    for (int j = 0; j < 6; ++j) {
-      K0[j] = -(S_inv(0, 0) * Qxu0[j] + S_inv(0, 1) * Qxu1[j]);
-      K1[j] = -(S_inv(1, 0) * Qxu0[j] + S_inv(1, 1) * Qxu1[j]);
-    }
-  }
-  // Value update: Tassa's Qx + KᵀQuu k + KᵀQu + Quxᵀk reduces exactly to Qx + (Qux − μK)ᵀk, and
-  // likewise Vxx = Qxx + (Qux − μK)ᵀK, computed on the upper triangle and mirrored.
-  double W0[6], W1[6];
-  for (int j = 0; j < 6; ++j) {
-    W0[j] = Qxu0[j] - mu * K0[j];
-    W1[j] = Qxu1[j] - mu * K1[j];
-  }
-  for (int i = 0; i < 6; ++i) V.Vx[i] = Qx[i] + W0[i] * k[0] + W1[i] * k[1];
-  for (int j = 0; j < 6; ++j) {
-    for (int i = 0; i <= j; ++i) {
-      const double x = AtM(i, j) + (i == j ? q[i] : 0.0) + W0[i] * K0[j] + W1[i] * K1[j];
-      P(i, j) = x;
-      P(j, i) = x;
-    }
-  }
+  if (!detail::euler_gains(S, Qu0, Qu1, Qxu0, Qxu1, boxed, du_min, du_max, k, K0, K1)) return false;
+  detail::euler_value(J, q, M, Qx, Qxu0, Qxu1, mu, k, K0, K1, V);
   for (int j = 0; j < 6; ++j) {
     K(0, j) = K0[j];
     K(1, j) = K1[j];
