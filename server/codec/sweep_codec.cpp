@@ -204,12 +204,6 @@ json cell_values(const SweepRequest& req, int cell) {
 }
 
 // Each field's encoding follows its member's type (sweep_row_fields.hpp).
-template <class... F>
-struct Overloaded : F... {
-  using F::operator()...;
-};
-template <class... F>
-Overloaded(F...) -> Overloaded<F...>;  // clang 14 does not deduce aggregates' arguments (C++20's P1816)
 
 json row_to_json(const SweepRow& r) {
   json out = json::object();

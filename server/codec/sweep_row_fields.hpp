@@ -35,4 +35,12 @@ inline constexpr std::array<SweepRowField, 12> kSweepRowFields{{
     {"iterations", &SweepRow::iterations},
 }};
 
+// One lambda per member type, for std::visit over a field's member pointer.
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;  // clang 14 does not deduce an aggregate's arguments (C++20's P1816)
+
 }  // namespace quadlab::server

@@ -225,11 +225,6 @@ constexpr const char* kSchemas = R"json({
   "SweepRows": {"type": "array", "items": {"$ref": "#/components/schemas/SweepRow"}}
 })json";
 
-template <class... F>
-struct Overloaded : F... {
-  using F::operator()...;
-};
-
 template <class E>
 nlohmann::json names() {
   nlohmann::json list = nlohmann::json::array();
