@@ -59,7 +59,7 @@ bool valid_allow_hosts(const ServeOptions& o) {
 // The address to open: the host name for a wildcard bind, IPv6 in brackets; the token as a query.
 std::string serving_url(const std::string& host, int port, const std::string& token) {
   std::string name = host;
-  if (host.empty() || host == "0.0.0.0" || host == "::") {
+  if (is_wildcard_host(host)) {
     char hostname[256] = {};
     name = ::gethostname(hostname, sizeof hostname - 1) == 0 && hostname[0] != '\0' ? hostname : "127.0.0.1";
   } else if (host.find(':') != std::string::npos && host.front() != '[') {

@@ -24,8 +24,6 @@ std::string_view trimmed(std::string_view s) {
   return s;
 }
 
-bool is_wildcard(std::string_view host) { return host.empty() || host == "0.0.0.0" || host == "::" || host == "[::]"; }
-
 // "::1" → "[::1]": the form a Host header writes an IPv6 address in.
 std::string host_form(std::string_view address) {
   const std::string h = lower(address);
@@ -116,6 +114,8 @@ bool split_authority(std::string_view authority, int default_port, std::string& 
   return true;
 }
 
+bool is_wildcard_host(std::string_view host) { return host.empty() || host == "0.0.0.0" || host == "::" || host == "[::]"; }
+
 bool is_loopback_host(std::string_view host) {
   const std::string h = lower(host);
   return h == "localhost" || h == "::1" || h == "[::1]" || h.rfind("127.", 0) == 0;
@@ -134,7 +134,7 @@ AccessGuard::AccessGuard(AccessConfig config) : config_(std::move(config)) {
 
 void AccessGuard::listening_on(const std::string& host, int port) {
   for (const char* name : {"127.0.0.1", "localhost", "[::1]"}) names_.push_back({name, port});
-  if (is_wildcard(host)) {
+  if (is_wildcard_host(host)) {
     for (std::string& name : machine_names()) names_.push_back({std::move(name), port});
   } else {
     names_.push_back({host_form(host), port});

@@ -58,6 +58,9 @@ class AccessGuard {
 // port (default_port when none is written).
 bool split_authority(std::string_view authority, int default_port, std::string& host, int& port);
 
+// Is `host` an address that binds every interface (empty, 0.0.0.0, ::)?
+bool is_wildcard_host(std::string_view host);
+
 // Is `host` a loopback address or name (127.0.0.0/8, ::1, localhost)?
 bool is_loopback_host(std::string_view host);
 
