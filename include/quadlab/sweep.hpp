@@ -15,6 +15,7 @@
 #include <map>
 #include <vector>
 
+#include "quadlab/nearest_rank.hpp"
 #include "quadlab/run.hpp"
 
 namespace quadlab {
@@ -200,14 +201,6 @@ struct Summary {
 
   friend bool operator==(const Summary&, const Summary&) = default;
 };
-
-// The ⌈q·n⌉-th smallest of `sorted` (n ≥ 1, 0 < q ≤ 1).
-inline double nearest_rank(const std::vector<double>& sorted, double q) {
-  const auto n = static_cast<double>(sorted.size());
-  auto rank = static_cast<std::size_t>(std::ceil(q * n));
-  rank = std::clamp<std::size_t>(rank, 1, sorted.size());
-  return sorted[rank - 1];
-}
 
 inline Summary summarize(std::vector<double> values) {
   Summary s;

@@ -162,8 +162,8 @@ SessionClock::time_point Session::next_wake(SessionClock::time_point now) const 
   return std::clamp(next_step, now + kMinTick, now + kIdleTick);
 }
 
-// One step of the closed loop (closed_loop_step): the plan's policy up to its horizon, the hold
-// law after it (law_at); then any commanded impulse.
+// One step of the closed loop (fly_step): the plan's policy up to its horizon, the hold law after
+// it; then any commanded impulse.
 void Session::step_once() {
   take_due_plan();
   const std::shared_ptr<const FlightPlan> flying = plan_;  // plan_ may change below (take_due_plan)
@@ -175,10 +175,7 @@ void Session::step_once() {
   r.t = n_ * spec.model.dt;
   r.z = z_;
   r.z_des = n_ < spec.horizon ? reference_at(spec, n_) : fp.hold.target;
-  Policy scratch;
-  int stage = 0;
-  const Policy& law = law_at(fp, n_, stage, scratch);
-  r.u = closed_loop_step(PlanarQuadrotor(spec.model), law, stage, n_, z_, pushes_);
+  r.u = fly_step(PlanarQuadrotor(spec.model), fp, n_, z_, pushes_);
   if (!impulse_.isZero()) {
     z_[kVx] += impulse_[0];
     z_[kVy] += impulse_[1];

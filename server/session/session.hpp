@@ -10,7 +10,7 @@
 //                   receding window continuously (LiveMpc). The old plan flies meanwhile, so
 //                   a solve starts from the state predicted at the step where it will take effect
 //                   (now plus the measured solve latency); a plan that arrives early waits for
-//                   that step, one that arrives late is re-aligned to the vehicle (realign).
+//                   that step, one that arrives late is re-aligned to the vehicle (realign, flight.hpp).
 //                   Only the newest request matters: a newer one cancels the solve in progress
 //                   (its iteration callback returns false).
 // HTTP handlers never step physics: they validate, enqueue a command or publish a spec, and read

@@ -63,17 +63,8 @@ int Session::lead_steps() const {
 // Where the vehicle will be `lead` steps from now: the flying plan, then the pending one from its
 // start, flown push-free.
 void Session::predict_start(int lead, Vec6& z, int& n) const {
-  z = z_;
-  n = n_;
-  if (pending_) {
-    const int before = std::clamp(pending_->plan.start_step - n, 0, lead);
-    z = predict_state(*plan_, z, n, before);
-    n += before;
-    lead -= before;
-  }
-  const FlightPlan& flying = pending_ && n >= pending_->plan.start_step ? *pending_ : *plan_;
-  z = predict_state(flying, z, n, lead);
-  n += lead;
+  z = predict_state(*plan_, z_, n_, lead, pending_.get());
+  n = n_ + lead;
 }
 
 // A live `mpc` session re-plans on its own: the next window is due `replan_every` steps after the
@@ -105,8 +96,7 @@ void Session::replan_loop() {
     const bool receding = spec->controller.type == ControllerType::mpc && !from_start;
     if (receding) mpc_next_ = n + spec->controller.mpc.replan_every;
     // Warm start: what the plan flying at step n would still do from there on.
-    const FlightPlan& source_fp = from_start ? *initial_plan_ : (pending_ && n >= pending_->plan.start_step ? *pending_ : *plan_);
-    const Plan& source = source_fp.plan;
+    const Plan& source = from_start ? initial_plan_->plan : flying_at(*plan_, pending_.get(), n).plan;
     const int offset = n - source.start_step;
     std::vector<Vec2> warm;
     if (offset >= 0 && offset < static_cast<int>(source.u.size()) &&
@@ -159,7 +149,7 @@ void Session::replan_loop() {
     const SolverReport& report = result->plan.solver;
     last_solve_ = SolveSummary{report.status, report.iterations, report.solve_ms, report.cost};
     ++solves_.completed;
-    if (report.status == SolveStatus::diverged || !finite_policy(result->plan)) {
+    if (!may_fly(result->plan)) {
       ++solves_.failed;
       note_error(revision, std::string("re-solve ") + to_string(report.status) + "; the previous plan keeps flying");
       ++status_version_;
@@ -188,14 +178,14 @@ void Session::hand_over(std::shared_ptr<const FlightPlan> plan) {
   const ControllerType type = plan->spec->controller.type;
   const bool replan = caught_up_ && type != ControllerType::lqr && type != ControllerType::tvlqr &&
                       n_ < plan->spec->horizon && plan->spec_revision == spec_revision_;
-  install(realign(*plan, z_, n_));
+  install(realigned(*plan, z_, n_));
   caught_up_ = !replan;
   if (replan) request_solve(false);
 }
 
 // Called by the sim thread before each step: the pending plan takes over at its start step.
 void Session::take_due_plan() {
-  if (pending_ && n_ >= pending_->plan.start_step) hand_over(std::move(pending_));
+  if (takes_over(pending_.get(), n_)) hand_over(std::move(pending_));
 }
 
 }  // namespace quadlab::server
