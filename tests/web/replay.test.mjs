@@ -40,3 +40,17 @@ test('play from the last step starts over; pause keeps the step', () => {
   assert.deepEqual([again.index, again.playing], [0, true]);
   assert.deepEqual([toggled(again, log).index, toggled(again, log).playing], [0, false]);
 });
+
+test('the shown step: the newest while live, the clamped index while replaying, n from the log', async () => {
+  const { shownStep } = await import('../../web/src/replay/replay.js');
+  // A log that starts at server step 40 (its first steps were dropped): n is not the index.
+  const ran = { t: [0.4, 0.41, 0.42], n: [40, 41, 42], length: 3 };
+  assert.deepEqual(shownStep(following(), ran), { index: 2, t: 0.42, n: 42 });
+  const at = (index) => shownStep({ ...following(), mode: 'replay', index }, ran);
+  assert.deepEqual(at(0), { index: 0, t: 0.4, n: 40 });
+  assert.deepEqual(at(1), { index: 1, t: 0.41, n: 41 });
+  assert.deepEqual(at(7), { index: 2, t: 0.42, n: 42 }, 'an index past a shorter log (another source) clamps');
+  assert.deepEqual(at(-1), { index: 0, t: 0.4, n: 40 });
+  assert.deepEqual(shownStep(following(), { t: [], n: [], length: 0 }), { index: 0 });
+  assert.deepEqual(shownStep({ ...following(), mode: 'replay', index: 5 }, { t: [], n: [], length: 0 }), { index: 0 });
+});

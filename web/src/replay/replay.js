@@ -8,6 +8,19 @@ export const following = (speed = 1) => ({ mode: 'live', source: 'live', index: 
 
 const clampIndex = (index, log) => Math.max(0, Math.min(index, log.length - 1));
 
+/**
+ * The step the timeline shows of `log` (anything with t[], n[] and length): following live, the
+ * newest; replaying, the state's index clamped to the log. Returns {index, t, n} — n is the
+ * server's step number recorded at that index (a log need not start at step 0) — or {index: 0}
+ * for an empty log.
+ */
+export function shownStep(state, log) {
+  if (!log.length) return { index: 0 };
+  const last = log.length - 1;
+  const index = state.mode === 'live' ? last : Math.max(0, Math.min(state.index, last));
+  return { index, t: log.t[index], n: log.n[index] };
+}
+
 /** Replaying `source` ('live' | 'file') of `log`, paused at step index `index` (clamped to the log). */
 export function scrubbed(state, source, log, index) {
   const i = clampIndex(Math.round(index), log);

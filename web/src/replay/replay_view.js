@@ -134,7 +134,7 @@ async function openFile(file) {
 function draw() {
   const log = shownLog();
   if (!log.length) return;
-  const i = Math.min(state.index, log.length - 1);
+  const { index: i } = replay.shownStep(state, log);
   const column = (cols) => cols.map((c) => c[i]);
   scene.showVehicle(column(log.z), column(log.u), column(log.zDes));
   scene.showTrail(log, i + 1);
@@ -146,10 +146,7 @@ function draw() {
 
 function show() {
   const log = shownLog();
-  const length = log.length;
-  const index = state.mode === 'live' ? Math.max(0, length - 1) : Math.min(state.index, Math.max(0, length - 1));
-  const at = length ? { t: log.t[index], n: log.n[index] } : {};
-  timeline.show({ ...state, ...at, index, length, name: saved?.name });
+  timeline.show({ ...state, ...replay.shownStep(state, log), length: log.length, name: saved?.name });
   deps.fileShown(showingFile() ? saved.name : null);
 }
 
