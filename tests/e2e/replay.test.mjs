@@ -35,9 +35,13 @@ async function postRun(spec) {
   return res.json();
 }
 
-/** The drawn vehicle is at state z with thrusts u: position and θ exactly, arrows |u|·0.1 m long. */
+/**
+ * The drawn vehicle is at state z with thrusts u: position and θ exactly, arrows |u|·0.1 m long,
+ * u1's arrow based at body +r and u2's at −r (the default arm, r = 0.2 m).
+ */
 function assertPose(pose, z, u, what) {
   assert.deepEqual([pose.x, pose.y, pose.theta], [z[0], z[2], z[4]], `${what}: the drawn pose is the recorded one`);
+  assert.deepEqual(pose.arrowBases, [0.2, -0.2], `${what}: u1's arrow at +r, u2's at −r`);
   u?.forEach((thrust, k) => {
     if (thrust !== null) assert.ok(Math.abs(pose.arrows[k] - Math.max(Math.abs(thrust) * ARROW_M_PER_N, 1e-3)) < 1e-9, `${what}: arrow ${k + 1}`);
   });

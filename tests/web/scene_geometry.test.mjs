@@ -75,3 +75,16 @@ test('the plan path rewrites one buffer for many plans and grows it only for a l
   path.set(plan(20, 0));
   assert.deepEqual([path.allocations, path.length], [2, 20]);
 });
+
+test('the rotors and thrust arrows: u1 at body +r, u2 at −r, in u\'s order, for any arm', async () => {
+  const { rotorLayout } = await import('../../web/src/scene/rotors.js');
+  for (const arm of [0.2, 0.5, 1.25]) {
+    const [first, second] = rotorLayout(arm);
+    assert.equal(first.rotor, 1);
+    assert.equal(first.x, arm, `u1's arrow base at +r for r = ${arm}`);
+    assert.equal(second.rotor, 2);
+    assert.equal(second.x, -arm, `u2's arrow base at −r for r = ${arm}`);
+    assert.ok(first.arrowY > first.rotorY && second.arrowY > second.rotorY, 'each arrow starts above its rotor');
+  }
+  assert.equal(rotorLayout(0.2).length, 2);
+});

@@ -6,6 +6,7 @@ import { OrbitControls } from 'three/addons/controls/OrbitControls.js';
 import { PlanPath } from './plan_path.js';
 import { attachPointer } from './scene_pointer.js';
 import { createOffscreenArrow } from './offscreen.js';
+import { rotorLayout } from './rotors.js';
 import { draggableTargets } from './target_drag.js';
 
 export const COLORS = {
@@ -138,11 +139,12 @@ export function setVehicleModel(arm) {
   );
   vehicle.add(body);
   arrows = [];
-  for (const [side, color] of [[1, COLORS.rotor1], [-1, COLORS.rotor2]]) {
+  for (const { rotor: k, x, rotorY, arrowY } of rotorLayout(arm)) {
+    const color = k === 1 ? COLORS.rotor1 : COLORS.rotor2;
     const rotor = new THREE.Mesh(new THREE.BoxGeometry(0.12, 0.035, 0.01), new THREE.MeshBasicMaterial({ color }));
-    rotor.position.set(side * arm, 0.035, 0);
+    rotor.position.set(x, rotorY, 0);
     vehicle.add(rotor);
-    const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 1, 0), new THREE.Vector3(side * arm, 0.06, 0), 0.3, color, 0.06, 0.05);
+    const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 1, 0), new THREE.Vector3(x, arrowY, 0), 0.3, color, 0.06, 0.05);
     vehicle.add(arrow);
     arrows.push(arrow);
   }
@@ -342,10 +344,11 @@ export function worldToClient(x, y) {
   return { x: rect.left + ((p.x + 1) / 2) * rect.width, y: rect.top + ((1 - p.y) / 2) * rect.height };
 }
 
-/** The vehicle as drawn: position (m), θ (rad) and thrust arrow lengths (m), for tests. */
+/** The vehicle as drawn: position (m), θ (rad), thrust arrow lengths and bases' x (m), for tests. */
 export const vehiclePose = () => ({
   x: vehicle.position.x, y: vehicle.position.y, theta: vehicle.rotation.z,
   arrows: arrows.map((a) => a.cone.position.y),
+  arrowBases: arrows.map((a) => a.position.x), // body frame: u1's, then u2's
   trailPoints: trail.geometry.drawRange.count,
 });
 
