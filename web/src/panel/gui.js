@@ -6,6 +6,8 @@ import { firstValue } from '../scene/thrust.js';
 import { guardWheel } from './wheel_guard.js';
 import { attachEntry } from './weight_entry.js';
 import { addSettings, loadSettings } from './gui_settings.js';
+import { BOUNDS, limitsError } from './field_bounds.js';
+import { strictEntry } from './strict_entry.js';
 
 const Q_LABELS = ['x', 'vx', 'y', 'vy', 'θ', 'ω'];
 const LOG_Q = [-2, 3]; // sliders move over log10 of the weight: 0.01 … 1000
@@ -13,8 +15,9 @@ const LOG_R = [-3, 2];
 const DEFAULT_SEGMENT = -1; // "controller.Q": the weights used where no schedule segment applies
 const SPEEDS = { '0.25×': 0.25, '0.5×': 0.5, '1×': 1, '2×': 2, '4×': 4 };
 const CONTROLLERS = ['lqr', 'tvlqr', 'ilqr', 'mpc'];
-// controller.mpc's settings (steps and iterations), with their slider ranges. Shown before the
-// server's resolved values arrive, and for a server without MPC.
+// controller.mpc's settings (steps and iterations), with their slider ranges (inside the server's
+// bounds, field_bounds.js; a typed value may go past a slider's end). Shown before the server's
+// resolved values arrive, and for a server without MPC.
 const MPC = {
   horizon: { min: 0, max: 1000, step: 10, label: 'horizon (steps, 0 = to the end)', fallback: 100 },
   replan_every: { min: 1, max: 100, step: 1, label: 'replan every (steps)', fallback: 5 },
@@ -91,6 +94,9 @@ function defaultWeights() {
   return { Q: ctl.schedule?.[params.segment]?.Q ?? ctl.Q, R: ctl.R };
 }
 
+// A slider's box: a typed value is taken exactly or refused with a toast (strict_entry.js).
+const strict = (controller, key, check) => strictEntry(controller, BOUNDS[key], { refuse: (m) => handlers.error(m), check });
+
 /** handlers: scenario(name), patch(partialSpec), speed(v), command(action), push(impulse), follow(on),
  *  exportRun('json'|'csv'), copyLink(), error(message). */
 export function init(container, guiHandlers) {
@@ -110,8 +116,8 @@ export function init(container, guiHandlers) {
 
   controls.mpc = gui.addFolder('MPC');
   for (const [key, m] of Object.entries(MPC)) {
-    controls.mpc.add(params, `mpc_${key}`, m.min, m.max, m.step).name(m.label)
-      .onChange((value) => edit({ controller: { mpc: { [key]: value } } }));
+    strict(controls.mpc.add(params, `mpc_${key}`, m.min, m.max, m.step).name(m.label)
+      .onChange((value) => edit({ controller: { mpc: { [key]: value } } })), `mpc_${key}`);
   }
 
   const weightsFolder = gui.addFolder('Weights');
@@ -122,20 +128,23 @@ export function init(container, guiHandlers) {
 
   // Number boxes show a few decimals (a spec's θ = π would not fit); the values keep full precision.
   controls.target = gui.addFolder('Target');
-  controls.target.add(params, 'targetX', -5, 5, 0.05).decimals(2).name('x (m)').onChange(onTarget);
-  controls.target.add(params, 'targetY', -5, 5, 0.05).decimals(2).name('y (m)').onChange(onTarget);
-  controls.target.add(params, 'targetTheta', -7, 7, 0.01).decimals(3).name('θ (rad)').onChange(onTarget);
+  strict(controls.target.add(params, 'targetX', -5, 5, 0.05).decimals(2).name('x (m)').onChange(onTarget), 'targetX');
+  strict(controls.target.add(params, 'targetY', -5, 5, 0.05).decimals(2).name('y (m)').onChange(onTarget), 'targetY');
+  strict(controls.target.add(params, 'targetTheta', -7, 7, 0.01).decimals(3).name('θ (rad)').onChange(onTarget), 'targetTheta');
 
   const limits = gui.addFolder('Thrust limits');
   limits.add(params, 'limits').name('on').onChange(onLimits);
-  limits.add(params, 'uMin', -5, 10, 0.05).decimals(2).name('u min (N)').onChange(onLimits);
-  limits.add(params, 'uMax', 0, 20, 0.05).decimals(2).name('u max (N)').onChange(onLimits);
+  // u min ≤ u max holds even while the limits are off: turning them on must not be refused.
+  strict(limits.add(params, 'uMin', -5, 10, 0.05).decimals(2).name('u min (N)').onChange(onLimits), 'uMin',
+    (v) => limitsError(v, params.uMax));
+  strict(limits.add(params, 'uMax', 0, 20, 0.05).decimals(2).name('u max (N)').onChange(onLimits), 'uMax',
+    (v) => limitsError(params.uMin, v, 'u_max'));
 
   const disturbance = gui.addFolder('Disturbance');
   disturbance.add(params, 'disturbance').name('on').onChange(onDisturbance);
-  disturbance.add(params, 'magnitude', 0, 5, 0.1).decimals(2).name('magnitude').onChange(onDisturbance);
-  disturbance.add(params, 'period', 10, 500, 10).name('period (steps)').onChange(onDisturbance);
-  disturbance.add(params, 'seed', 0, 9999, 1).name('seed').onChange(onDisturbance);
+  strict(disturbance.add(params, 'magnitude', 0, 5, 0.1).decimals(2).name('magnitude').onChange(onDisturbance), 'magnitude');
+  strict(disturbance.add(params, 'period', 1, 500, 1).name('period (steps)').onChange(onDisturbance), 'period');
+  strict(disturbance.add(params, 'seed', 0, 9999, 1).name('seed').onChange(onDisturbance), 'seed');
 
   const run = gui.addFolder('Run');
   const actions = {
