@@ -23,3 +23,11 @@ test('the cost chart explains itself for controllers that do not iterate', () =>
   assert.equal(costNote('ilqr'), null);
   assert.equal(costNote('mpc'), null);
 });
+
+test('an iterating controller\'s empty cost chart while holding says why it is empty (issue 30)', () => {
+  assert.match(costNote('mpc', { holding: true, points: 0 }), /^No iterations to plot: the run is past its horizon.*reset \(r\)\.$/);
+  assert.match(costNote('ilqr', { holding: true, points: 0 }), /hold law/);
+  assert.equal(costNote('mpc', { holding: true, points: 3 }), null, 'the last solve\'s costs still show');
+  assert.equal(costNote('mpc', { holding: false, points: 0 }), null, 'flying: its first solve is coming');
+  assert.match(costNote('lqr', { holding: true, points: 0 }), /closed form/);
+});

@@ -27,5 +27,15 @@ const CLOSED_FORM = {
   tvlqr: 'No iterations: TV-LQR is one backward Riccati sweep along its reference, so there is no cost per iteration to plot.',
 };
 
-/** The note in place of the cost chart for `controller`, or null when it iterates (iLQR, MPC). */
-export const costNote = (controller) => CLOSED_FORM[controller] ?? null;
+const HOLDING = 'No iterations to plot: the run is past its horizon, where the hold law (LQR at the final target) flies and nothing re-plans until a reset (r).';
+
+/**
+ * The note in place of the cost chart for `controller`, or null when the chart has something to
+ * show. holding: the run is past its horizon; points: the cost chart's points. An iterating
+ * controller's chart is empty while holding (its re-plan there is no solve): a blank chart without
+ * axes said nothing (issue 30).
+ */
+export function costNote(controller, { holding = false, points = 1 } = {}) {
+  if (CLOSED_FORM[controller]) return CLOSED_FORM[controller];
+  return holding && points === 0 ? HOLDING : null;
+}

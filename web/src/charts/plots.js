@@ -190,6 +190,7 @@ export function init(root) {
 
 /**
  * model: {log (RunLog), live (rolling window?), limits: {hover, uMin, uMax}, controller (its type),
+ *         holding (the live run is past its horizon: an empty cost chart says why),
  *         overlay: {extent, draw} or null (other runs over the time charts; a new object redraws),
  *         cost: {version, iterations[], costs[]}, solves: {version, n[], ms[], iterations[]}}.
  * Redraws on the next animation frame, only what changed.
@@ -258,11 +259,11 @@ function listenForPicks(plot) {
 function draw() {
   frameRequested = false;
   if (!model) return;
-  const { log, live, limits, cost, solves, controller } = model;
+  const { log, live, limits, cost, solves, controller, holding } = model;
   overlay = model.overlay ?? null;
   // LQR and TV-LQR do not iterate: a note says so in place of an empty cost chart.
   const { note, plot: costPlot } = charts.get('cost');
-  const text = costNote(controller);
+  const text = costNote(controller, { holding, points: cost.costs.filter((c) => c > 0).length });
   note.hidden = !text;
   note.textContent = text ?? '';
   costPlot.root.hidden = Boolean(text);

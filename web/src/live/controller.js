@@ -10,6 +10,8 @@ import {
   createApp, patchAccepted, planArrived, planRendered, runArrived, solverProgress, specEdited, starting, withMetrics,
 } from './app.js';
 import { Session } from './session.js';
+import { referenceError } from './tracking.js';
+import { holdingChangeText, homeBox, lostEnded } from './framing.js';
 import * as status from './status.js';
 import { keyCommand, replayKey } from './keys.js';
 import { copyLink as copyPageLink, writeUrlState } from './url.js';
@@ -37,6 +39,7 @@ const page = {
   lap: 1, // the circle's lap (on_end: loop)
   pointerHeld: false, // a button is down on the scene
   spaceTaken: false, // a handled space's keyup is swallowed too
+  lostToast: null, // this lost episode's notice, while on screen
 };
 
 /** The page state (app.js), read-only for everyone else. */
@@ -52,7 +55,7 @@ function followEpoch() {
 const session = new Session({
   view: (view) => {
     // A PATCH's or command's answer is the newest run state: frames show it until the next status event.
-    const { spec: _spec, ...run } = view; // the run state without the spec
+    const { spec: _spec, ...run } = withReference(view); // the run state without the spec
     const changed = run.status !== page.app.run?.status;
     page.app = { ...page.app, run };
     status.showRun(run, log.dropped);
@@ -65,12 +68,15 @@ const session = new Session({
     status.showSolving(ev);
     refreshPlots();
   },
-  status: (run) => {
-    const changed = run.status !== page.app.run?.status;
+  status: (event) => {
+    const run = withReference(event);
+    const before = page.app.run;
+    const changed = run.status !== before?.status;
     const { app: next, lost } = runArrived(page.app, run);
     page.app = next;
     status.showRun(run, log.dropped);
-    if (lost) status.toast('error', lost).classList.add('toast-lost');
+    if (lostEnded(before, run)) endLostEpisode(true);
+    if (lost) showLostNotice(lost);
     if (changed) refreshPlots(); // rolling window while flying, whole run otherwise
   },
   serverError: (e) => status.toast('error', `Re-solve of revision ${e.revision} failed: ${e.message}`),
@@ -86,8 +92,44 @@ const session = new Session({
     if (accepted.pending) status.showPending(revision); // the plan may be on screen already
     // A new controller type brings settings the panel has not seen (controller.mpc's defaults).
     if (patch.spec?.controller?.type && !session.pending) showSpec(view.spec);
+    if (patch.spec?.controller?.type) controllerChanged(patch.spec.controller.type, view);
   },
 });
+
+// The run as the pill shows it: the server's status with the page's distance from the reference
+// at the newest step (the server's tracking_error is from the flying plan).
+function withReference(run) {
+  const last = log.last;
+  return { ...run, referenceError: last ? referenceError(last.z, last.zDes) : null };
+}
+
+// The view frames the reference (and the vehicle where it is), unless the user follows the
+// vehicle or replays a run.
+function frameHome(withVehicle) {
+  if (scene.following() || replayView.replaying()) return;
+  scene.frame(homeBox(page.app.spec, withVehicle ? log.last?.z : null));
+}
+
+function showLostNotice(text) {
+  page.lostToast = status.toast('error', text);
+  page.lostToast.classList.add('toast-lost');
+}
+
+// A lost episode is over (a reset, the vehicle back, another controller): its notice goes, and
+// the view that grew around the lost vehicle frames the run again.
+function endLostEpisode(withVehicle) {
+  page.lostToast?.remove();
+  page.lostToast = null;
+  frameHome(withVehicle);
+}
+
+// Another controller flies from here: a new episode. Past the horizon nothing re-plans (the
+// server flies its hold law): the page says so rather than show a plan that changes nothing.
+function controllerChanged(type, view) {
+  page.app = { ...page.app, tracking: { step: view.step ?? -1, announced: false } };
+  endLostEpisode(true);
+  if (view.status === 'holding') status.toast('warn', holdingChangeText(type));
+}
 
 /** The live session's id (null before the first start). */
 export const sessionId = () => session.id;
@@ -102,7 +144,8 @@ export function refreshPlots() {
   const live = !shown && (state.run?.status === 'running' || state.run?.status === 'holding'); // the hold law flies too
   const controller = state.spec?.controller?.type ?? state.plan?.controller;
   const limits = thrustLines(shown ? shown.spec : state.spec);
-  plots.update({ log: shown?.log ?? log, live, limits, cost: state.cost, solves: state.solves, controller, overlay: pinView.overlay() });
+  const holding = !shown && state.run?.status === 'holding';
+  plots.update({ log: shown?.log ?? log, live, limits, cost: state.cost, solves: state.solves, controller, holding, overlay: pinView.overlay() });
 }
 
 /** The link: the settings and the pins (once a session runs, so it names the scenario shown). */
@@ -146,7 +189,7 @@ function onFrame(frame) {
   refreshPlots();
   replayView.liveFrame();
   // Status events come about once a second; the clock in the bar follows the frames.
-  if (page.app.run) status.showRun({ ...page.app.run, t: last.t, step: last.n }, log.dropped);
+  if (page.app.run) status.showRun(withReference({ ...page.app.run, t: last.t, step: last.n }), log.dropped);
 }
 
 /** "fit view": the reference, the plan and the vehicle, whatever the user panned to. */
@@ -190,7 +233,7 @@ function onPlan(plan) {
   if (plan.z?.length) page.livePath = plan.z;
   if (plan.z?.length && !replayView.replaying()) scene.showPlan(plan);
   fitIfOutside(plan, previous);
-  status.showSolver(plan);
+  status.showSolver(plan, { hold: page.app.run?.status === 'holding' && !plan.u?.length });
   if (warning) status.toast('warn', warning);
   const negative = negativeThrust(plan);
   status.showThrustWarning(negative && negativeThrustText(negative), () => gui.limitThrust(0));
@@ -231,6 +274,8 @@ export const pushLive = (impulse) => session.command('push', impulse);
 export async function start(scenario, overrides, speed) {
   page.app = starting(page.app, { scenario, overrides, speed });
   page.lap = 1;
+  page.lostToast?.remove();
+  page.lostToast = null;
   status.showThrustWarning(null);
   log.clear();
   plans.clear();
@@ -266,6 +311,7 @@ export async function runCommand(action) {
   const view = await session.command(action);
   // Paused, the new run may send no step yet: drop the old one now.
   if (view && action === 'reset' && log.afterResetAnswered(view.step)) redrawRun();
+  if (view && action === 'reset') endLostEpisode(false); // the vehicle is back at the start
 }
 
 /** A panel edit: PATCHed (coalesced), and the reference and the charts follow at once. */

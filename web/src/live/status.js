@@ -22,10 +22,29 @@ export function init(root) {
   };
 }
 
-/** kind: 'info' | 'warn' | 'error'. Errors stay for 15 s or until dismissed. Returns the toast's element. */
+/**
+ * kind: 'info' | 'warn' | 'error'. Errors stay for 15 s or until dismissed. A toast saying what
+ * one on screen already says is not stacked: that one stays, its time starting over. Returns the
+ * toast's element.
+ */
 export function toast(kind, message) {
+  const same = [...el.toasts.children].find((t) => t.dataset.kind === kind && t.dataset.message === message);
+  const item = same ?? newToast(kind, message);
+  clearTimeout(timers.get(item));
+  timers.set(item, setTimeout(() => item.remove(), TOAST_MS[kind]));
+  el.toasts.append(item); // the newest last, also when it was there already
+  // Keep the stack short: the oldest goes first.
+  while (el.toasts.children.length > 5) el.toasts.firstChild.remove();
+  return item;
+}
+
+const timers = new WeakMap(); // toast → its removal timer
+
+function newToast(kind, message) {
   const item = document.createElement('div');
   item.className = `toast toast-${kind}`;
+  item.dataset.kind = kind;
+  item.dataset.message = message;
   item.setAttribute('role', kind === 'error' ? 'alert' : 'status');
   const text = document.createElement('span');
   text.textContent = message;
@@ -34,10 +53,6 @@ export function toast(kind, message) {
   close.title = 'dismiss';
   close.addEventListener('click', () => item.remove());
   item.append(text, close);
-  el.toasts.append(item);
-  // Keep the stack short: the oldest goes first.
-  while (el.toasts.children.length > 5) el.toasts.firstChild.remove();
-  setTimeout(() => item.remove(), TOAST_MS[kind]);
   return item;
 }
 
@@ -58,8 +73,17 @@ export function showRun(run, dropped) {
   else delete el.run.dataset.tracking;
 }
 
-export function showSolver(plan) {
+/**
+ * The solver pill for a plan. hold: the plan only re-tunes the hold LQR (a PATCH past the
+ * horizon: no `u`), so no solve's status is shown as if the controller had re-planned.
+ */
+export function showSolver(plan, { hold = false } = {}) {
   const s = plan.solver;
+  if (hold) {
+    el.solver.textContent = `${plan.controller}: past the horizon, the hold LQR flies · reset (r) to re-plan · rev ${plan.revision}`;
+    el.solver.dataset.status = 'holding';
+    return;
+  }
   const ms = s.solve_ms?.toFixed(1) ?? '–';
   const cost = Number.isFinite(s.cost) ? ` · cost ${s.cost.toPrecision(4)}` : '';
   el.solver.textContent = `${plan.controller}: ${s.status} · ${s.iterations} it · ${ms} ms${cost} · rev ${plan.revision}`;
