@@ -95,7 +95,9 @@ test('a pinned run: faded in the scene and the position chart, kept across a rel
     await page.waitForFunction(() => window.__quadlab.pins().pins.length === 1);
     const [pinned] = (await pinsOf(page)).pins;
     assert.equal(pinned.steps, 301, 'the steps 0..N of the run');
-    assert.match(pinned.name, /^hover · .*horizon=300.*seed=3/, 'named by what changed');
+    // Named by what changed from hover's defaults, in words: not the period, which is hover's own.
+    for (const part of ['horizon=300', 'pushes on', 'push 3', 'seed 3']) assert.ok(pinned.name.split(' · ').includes(part), `"${part}" in ${pinned.name}`);
+    assert.doesNotMatch(pinned.name, /every|period|enabled|[{}]/, pinned.name);
     assert.equal(pinned.colour, PIN_COLOURS[0]);
 
     // A reload on another seed: the pin comes back from local storage, the live run is new.

@@ -15,9 +15,27 @@ function logOf(steps) {
 test('a pin is named by what changed: the controller first, then the edits; unique', () => {
   assert.equal(pinName('flip', {}), 'flip (defaults)');
   assert.equal(pinName('flip', { controller: { type: 'lqr', R: [10, 1] } }), 'flip · lqr · R=[10,1]');
-  assert.equal(pinName('hover', { disturbance: { seed: 3 }, horizon: 300 }), 'hover · seed=3 · horizon=300');
+  assert.equal(pinName('hover', { disturbance: { seed: 3 }, horizon: 300 }), 'hover · seed 3 · horizon=300');
   assert.equal(pinName('hover', { controller: { Q: [1 / 3, 1, 1, 1, 1, 1] } }), 'hover · Q=[0.333,1,1,1,1,1]');
   assert.equal(pinName('flip', {}, ['flip (defaults)', 'flip (defaults) #2']), 'flip (defaults) #3');
+});
+
+// Issue 30, defect 7: the schedule dumped whole, and every disturbance field for one toggle.
+test('a pin name is short: edits equal to the defaults are left out, a schedule names its edited segments', () => {
+  const circle = { disturbance: { enabled: false, magnitude: 1, period_steps: 100, seed: 1 }, controller: { type: 'tvlqr', R: [1, 1] } };
+  const pushesOn = { disturbance: { enabled: true, magnitude: 1, period_steps: 100, seed: 1 } };
+  assert.equal(pinName('circle', pushesOn, [], circle), 'circle · pushes on');
+  assert.equal(pinName('circle', { disturbance: { enabled: true, magnitude: 2.5, period_steps: 50, seed: 7 } }, [], circle),
+    'circle · pushes on · push 2.5 · every 50 steps · seed 7');
+  assert.equal(pinName('circle', pushesOn), 'circle · pushes on · push 1 · every 100 steps · seed 1', 'without the defaults, in words');
+  const segment = (to, target) => ({ from: to - 100, to, Q: [1, 1, 1, 1, 1, 1], target });
+  const flip = { controller: { type: 'ilqr', R: [1, 1], schedule: [segment(100, [1.5, 0, 3, 0, 3.14, 0]), segment(200, [3, 0, 0, 0, 6.28, 0])] } };
+  const moved = { controller: { type: 'lqr', R: [3, 1], schedule: [flip.controller.schedule[0], segment(200, [4, 0, 0.5, 0, 6.28, 0])] } };
+  const name = pinName('flip', moved, [], flip);
+  assert.equal(name, 'flip · lqr · R=[3,1] · seg 2 target (4, 0.5)');
+  assert.doesNotMatch(name, /[{}]/, 'no JSON');
+  assert.equal(pinName('flip', moved), 'flip · lqr · R=[3,1] · schedule edited');
+  assert.equal(pinName('flip', { controller: { type: 'ilqr' } }, [], flip), 'flip (defaults)', 'the default controller is no edit');
 });
 
 test('at most four pins, each its own colour; an unpinned colour is free again', () => {

@@ -81,6 +81,7 @@ async function open() {
     const { scenarios } = await api.scenarios();
     mark('scenarios');
     gui.setScenarios(scenarios);
+    pinView.setDefaults(scenarios);
     const first = linkedStart(wanted, scenarios.map((s) => s.name));
     if (first.warning) status.toast('error', first.warning);
     await page.start(first.scenario, first.overrides, first.speed);

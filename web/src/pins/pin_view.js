@@ -21,6 +21,7 @@ let comparing = false;
 let deps = {};
 let shownVersion = -1; // the live log's version and the spec the live row shows
 let shownSpec = null;
+let defaults = {}; // scenario name → its default spec (setDefaults)
 
 /**
  * root: the #pins section. d: {liveLog (RunLog), app() (the page state: scenario, overrides,
@@ -37,6 +38,11 @@ export function init(root, d) {
 
 /** The charts' overlay of the pins (pin_overlay.js): a new one after every change. */
 export const overlay = () => chartOverlay;
+/** scenarios: GET /api/scenarios's list ({name, spec}): a pin is named by what differs from its scenario's. */
+export function setDefaults(scenarios) {
+  defaults = Object.fromEntries(scenarios.map((s) => [s.name, s.spec]));
+}
+
 /** The pins as the link keeps them. */
 export const links = () => toLink(pins);
 
@@ -80,7 +86,7 @@ function pin() {
     deps.toast('info', `At most ${MAX_PINS} pins: unpin one first.`);
     return;
   }
-  setPins(addPin(pins, { scenario, overrides, spec, log: stepsOfRun(deps.liveLog, spec.horizon) }));
+  setPins(addPin(pins, { scenario, overrides, spec, log: stepsOfRun(deps.liveLog, spec.horizon), defaults: defaults[scenario] }));
 }
 
 // The solve gate may be busy (429 with Retry-After): try again a few times.

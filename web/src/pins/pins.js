@@ -4,34 +4,14 @@
 // Local storage keeps the steps; a link keeps only what flies the run again (name, scenario, overrides).
 import { RunLog } from '../core/state.js';
 import { logOfRun } from '../replay/saved_run.js';
+import { pinName } from './pin_name.js';
+
+export { pinName };
 
 export const MAX_PINS = 4;
 // Clear of every chart series and scene colour (plots.js, scene.js), so a pin's pixels are its own.
 export const PIN_COLOURS = ['#ff4fd8', '#2fe6a8', '#c6ff3d', '#6f7bff'];
 export const STORAGE_KEY = 'quadlab-pins';
-
-const short = (v) => (typeof v === 'number' ? String(Number(v.toPrecision(3))) : JSON.stringify(v));
-
-// The edits as path=value, e.g. controller.R=[10,1] → "R=[10,1]"; whole arrays, as the link has them.
-function leaves(value, path, out) {
-  if (value && typeof value === 'object' && !Array.isArray(value)) {
-    for (const [key, v] of Object.entries(value)) leaves(v, key, out);
-  } else {
-    const text = Array.isArray(value) ? `[${value.map(short).join(',')}]` : short(value);
-    out.push(`${path}=${text}`);
-  }
-  return out;
-}
-
-/** A pin's name: the scenario and the edits on its defaults (its controller first), unique among `taken`. */
-export function pinName(scenario, overrides, taken = []) {
-  const { controller: { type, ...controller } = {}, ...rest } = overrides ?? {};
-  const parts = [type, ...leaves({ ...controller, ...rest }, '', [])].filter(Boolean);
-  const base = parts.length ? `${scenario} · ${parts.join(' · ')}` : `${scenario} (defaults)`;
-  let name = base;
-  for (let k = 2; taken.includes(name); k++) name = `${base} #${k}`;
-  return name;
-}
 
 const freeColour = (pins) => PIN_COLOURS.find((c) => !pins.some((p) => p.colour === c));
 
@@ -46,11 +26,12 @@ export function stepsOfRun(log, horizon) {
   return copy;
 }
 
-/** pins with `run` ({name?, scenario, overrides, spec, log}) added; unchanged when full. */
+/** pins with `run` ({name?, scenario, overrides, spec, log, defaults?}) added; unchanged when full. */
 export function addPin(pins, run) {
   if (pins.length >= MAX_PINS) return pins;
-  const name = run.name ?? pinName(run.scenario, run.overrides, pins.map((p) => p.name));
-  return [...pins, { ...run, name, colour: run.colour ?? freeColour(pins) }];
+  const { defaults, ...kept } = run;
+  const name = run.name ?? pinName(run.scenario, run.overrides, pins.map((p) => p.name), defaults);
+  return [...pins, { ...kept, name, colour: run.colour ?? freeColour(pins) }];
 }
 
 export const removePin = (pins, name) => pins.filter((p) => p.name !== name);
