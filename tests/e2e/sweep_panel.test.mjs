@@ -131,6 +131,21 @@ describe('sweep panel', () => {
         if (Math.abs(png.data[i] - 0x4f) < 30 && Math.abs(png.data[i + 1] - 0xc3) < 30 && Math.abs(png.data[i + 2] - 0xf7) < 30) lit++;
       }
       assert.ok(lit > 50, `p50 line pixels: ${lit}`);
+      // Issue 30: the band's legend stays above "click a cell for its seeds", and the seeds box
+      // shows every digit of the server's most seeds (it showed "2000" for 20000).
+      const legend = await page.locator('#sweep .sweep-band .u-legend').boundingBox();
+      const title = await page.locator('#sweep .sweep-cell-title').boundingBox();
+      assert.ok(legend.y + legend.height <= title.y + 0.5, `the legend (bottom ${legend.y + legend.height}) above the cell title (top ${title.y})`);
+      const seedsBox = page.locator('#sweep .sweep-axis').nth(2).locator('input[type=number]');
+      const fit = await seedsBox.evaluate((input) => {
+        const style = getComputedStyle(input);
+        const ctx = document.createElement('canvas').getContext('2d');
+        ctx.font = style.font;
+        const spin = 15; // Chromium's spin buttons take their place in the box
+        return { text: ctx.measureText('100000').width, room: input.clientWidth - parseFloat(style.paddingLeft) - parseFloat(style.paddingRight) - spin };
+      });
+      assert.ok(fit.text <= fit.room, `"100000" (${fit.text} px) fits the seeds box (${fit.room} px)`);
+      await page.locator('#sweep').screenshot({ path: screenshotPath('sweep-band-tab') });
 
       // 100 cells × 2000 seeds: long enough to cancel part-way.
       await setAxis(page, 0, 'controller.Q[0]', 0.1, 100, 10, 'log');

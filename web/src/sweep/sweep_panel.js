@@ -60,6 +60,7 @@ export function init(root, sweepHandlers) {
   handlers = sweepHandlers;
   el.axes = [axisRow('A', false), axisRow('B', true)];
   el.seeds = number(8, 1);
+  el.seeds.classList.add('sweep-seed-count'); // wide enough for the server's 100000
   el.pushes = h('input', { type: 'checkbox', checked: true });
   el.run = h('button', { type: 'button', className: 'sweep-run', textContent: 'Run sweep' });
   el.cancel = h('button', { type: 'button', className: 'sweep-cancel', textContent: 'Cancel', disabled: true });
@@ -294,8 +295,10 @@ function drawBand(axis, cells, metric) {
     band.key = key;
   } else {
     band.setData(data);
-    band.setSize({ width, height });
   }
+  // uPlot's height is its plot's: the legend below it takes part of the box, not the cell title's place.
+  const legend = band.root.querySelector('.u-legend')?.offsetHeight ?? 0;
+  band.setSize({ width, height: Math.max(120, height - legend) });
 }
 
 // The selected cell: its values, a histogram of its seeds' metric and the seeds, worst first.
