@@ -97,6 +97,14 @@ describe('a lost run (issue 30)', () => {
       assert.match(await note.textContent(), /past its horizon/);
       await page.screenshot({ path: screenshotPath('holding-mpc') });
       assert.ok((await page.locator('#toasts .toast-lost').count()) <= 1, 'never two lost notices');
+
+      // Another scenario frames its own reference, however far the lost run took the view.
+      await selectOption(page, 'scenario', 'hover');
+      await page.waitForFunction(() => window.__quadlab.app.scenario === 'hover' && window.__quadlab.log.length > 5, null, { timeout: 20_000 });
+      await sleep(300);
+      const view = await viewBox(page);
+      assert.ok(covers(view, [-0.5, -0.5, 0.5, 0.5]) && view[2] - view[0] < 20, `hover framed: ${view}`);
+      assert.equal(await page.locator('#toasts .toast-lost').count(), 0, 'the lost notice went with the old session');
     });
   });
 
