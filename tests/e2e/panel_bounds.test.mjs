@@ -4,6 +4,7 @@
 import { describe, test } from 'node:test';
 import assert from 'node:assert/strict';
 import { controller, debug, inTab, screenshotPath, sessionView, useServerAndBrowser } from './harness.mjs';
+import { BOUNDS } from '../../web/src/panel/field_bounds.js';
 
 const env = useServerAndBrowser();
 const mpcHover = `#scenario=hover&spec=${encodeURIComponent(JSON.stringify({ controller: { type: 'mpc' } }))}`;
@@ -29,6 +30,22 @@ async function serverSpec(page, ok, what) {
 }
 
 describe('typed values outside what the server takes (issue 30, defect 6)', () => {
+  test('the panel\'s bounds are the OpenAPI document\'s (minimum, maximum where it has one, integer)', async () => {
+    const { components: { schemas } } = await (await fetch(`${env.server.url}/api/openapi.json`)).json();
+    const where = {
+      magnitude: ['Disturbance', 'magnitude'], period: ['Disturbance', 'period_steps'], seed: ['Disturbance', 'seed'],
+      mpc_horizon: ['MpcSettings', 'horizon'], mpc_replan_every: ['MpcSettings', 'replan_every'],
+      mpc_max_iterations: ['MpcSettings', 'max_iterations'], mpc_delay_steps: ['MpcSettings', 'delay_steps'],
+    };
+    for (const [key, [schema, field]] of Object.entries(where)) {
+      const doc = schemas[schema].properties[field];
+      const bound = BOUNDS[key];
+      assert.equal(bound.min, doc.minimum, `${key}: minimum`);
+      if (doc.maximum !== undefined) assert.equal(bound.max, doc.maximum, `${key}: maximum`);
+      assert.equal(Boolean(bound.integer), doc.type === 'integer', `${key}: integer`);
+    }
+  });
+
   test('each is a toast naming its field, sends nothing, and the box returns to the value in force', async () => {
     await inTab(env.browser, `${env.server.url}/${mpcHover}`, async (page) => {
       await page.waitForFunction(() => window.__quadlab.app.spec?.controller.type === 'mpc', null, { timeout: 20_000 });
