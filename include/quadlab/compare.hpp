@@ -49,16 +49,28 @@ struct ComparisonRow {
 
 inline constexpr double kSettleTolerance = 0.1;  // m, as a sweep run's success_tolerance
 
-inline ComparisonRow comparison_row(const RunResult& r) {
-  const Metrics& m = r.metrics;
+inline ComparisonRow comparison_row(const Trajectory& tr, const Metrics& m) {
   ComparisonRow row;
   row.cost = m.cost;
   row.max_position_error = m.max_position_error;
   row.rms_position_error = m.rms_position_error;
   row.max_abs_u = std::max(std::abs(m.u_min_seen), std::abs(m.u_max_seen));
   row.saturated_steps = m.saturated_steps;
-  row.settle_time = settle_time(r.trajectory, kSettleTolerance);
+  row.settle_time = settle_time(tr, kSettleTolerance);
   return row;
+}
+
+inline ComparisonRow comparison_row(const RunResult& r) { return comparison_row(r.trajectory, r.metrics); }
+
+// The row of a run flown so far (a live session's): states z_0..z_m with m ≤ N, the controls
+// u_0..u_{m−1} and the references it flew against. J counts the m stages flown with the spec's
+// weights, and the terminal term once m = N, so a finished run's row is the whole run's.
+inline ComparisonRow flown_row(const Spec& spec, const Trajectory& tr) {
+  const int m = static_cast<int>(tr.u.size());
+  Problem p = make_problem(spec, tr.z.front(), 0, m);
+  p.z_des = tr.z_des;
+  if (m < spec.horizon) p.q[m] = Vec6::Zero();  // the terminal term is paid at N only
+  return comparison_row(tr, evaluate(tr, p));
 }
 
 }  // namespace quadlab

@@ -58,13 +58,9 @@ CompareVariant parse_variant(const Spec& base, const json& v, std::size_t i, std
 json push_to_json(const Push& p) { return {{"n", p.n}, {"impulse", {p.impulse[0], p.impulse[1], p.impulse[2]}}}; }
 
 json row_to_json(const std::string& name, const ComparisonRow& r) {
-  return {{"name", name},
-          {"cost", r.cost},
-          {"max_position_error", r.max_position_error},
-          {"rms_position_error", r.rms_position_error},
-          {"max_abs_u", r.max_abs_u},
-          {"saturated_steps", r.saturated_steps},
-          {"settle_time", r.settle_time ? json(*r.settle_time) : json(nullptr)}};
+  json row = comparison_row_to_json(r);
+  row["name"] = name;
+  return row;
 }
 
 // Together the variants may take what one POST /api/runs may (about 2 s of a core), and the
@@ -90,6 +86,15 @@ void require_bounded(const CompareRequest& req) {
 }
 
 }  // namespace
+
+json comparison_row_to_json(const ComparisonRow& r) {
+  return {{"cost", r.cost},
+          {"max_position_error", r.max_position_error},
+          {"rms_position_error", r.rms_position_error},
+          {"max_abs_u", r.max_abs_u},
+          {"saturated_steps", r.saturated_steps},
+          {"settle_time", r.settle_time ? json(*r.settle_time) : json(nullptr)}};
+}
 
 CompareRequest parse_compare(const json& doc) {
   f::expect_object(doc, "", {"base", "variants"});

@@ -37,6 +37,10 @@ CompareRequest parse_compare(const nlohmann::json& document);
 //             "saturated_steps", "settle_time"}]}
 nlohmann::json comparison_to_json(const CompareRequest& request, const std::vector<RunResult>& runs);
 
+// One table row without its name: {"cost", "max_position_error", "rms_position_error",
+// "max_abs_u", "saturated_steps", "settle_time"} (null when it never settled).
+nlohmann::json comparison_row_to_json(const ComparisonRow& row);
+
 // The table as aligned text, one line per variant: `quadlab compare`'s default output.
 std::string comparison_table_text(const CompareRequest& request, const std::vector<RunResult>& runs);
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "compare_codec.hpp"
 #include "json_fields.hpp"
 #include "live_limits.hpp"
 #include "number_format.hpp"
@@ -130,6 +131,11 @@ SessionCommand read_command(const json& body) {
       throw invalid_field(field, "must be within ±" + number_text(kMaxImpulse));
   }
   return c;
+}
+
+json flown_row_to_json(const std::optional<FlownRow>& row) {
+  if (!row) return {{"steps", 0}, {"t", 0.0}, {"metrics", nullptr}};
+  return {{"steps", row->steps}, {"t", row->t}, {"metrics", comparison_row_to_json(row->row)}};
 }
 
 }  // namespace quadlab::server

@@ -3,6 +3,7 @@
 // the bodies of PATCH and commands. Frames are the hot path (every stream, up to 60 a second), so
 // they are formatted by hand.
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -10,6 +11,7 @@
 
 #include "flight_plan.hpp"
 #include "frame_buffer.hpp"
+#include "run_recording.hpp"
 #include "session_types.hpp"
 
 namespace quadlab::server {
@@ -24,6 +26,10 @@ std::string frame_event_data(const std::vector<StepRecord>& steps, std::uint64_t
 
 // {"status", "t", "step", "speed", "realtime_factor", "revision"}
 nlohmann::json status_to_json(const StatusSnapshot& status);
+
+// GET .../metrics: {"steps", "t", "metrics": the comparison row (compare_codec.hpp)}; with no step
+// yet {"steps": 0, "t": 0, "metrics": null}.
+nlohmann::json flown_row_to_json(const std::optional<FlownRow>& row);
 
 // A note as an SSE event: its name (`solver` or `error`) and data.
 const char* note_event_name(const Note& note);

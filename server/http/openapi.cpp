@@ -67,6 +67,14 @@ json security(const Route& r) {
   return json::array({json::object(), {{"bearerToken", json::array()}}, {{"tokenCookie", json::array()}}});
 }
 
+// Query parameters a handler reads besides ?format, with the bounds it checks (422 naming them).
+struct QueryParam {
+  std::string_view path, name, description;
+};
+constexpr QueryParam kQueryParams[] = {
+    {"/api/sessions/{id}/metrics", "steps", "score only the run's first K recorded steps"},
+};
+
 json operation(const Route& r) {
   json op = {{"summary", std::string(r.summary)},
              {"operationId", std::string(r.method) + std::string(r.path)},
@@ -77,6 +85,10 @@ json operation(const Route& r) {
   if (r.csv)
     params.push_back({{"name", "format"}, {"in", "query"}, {"required", false},
                       {"schema", {{"type", "string"}, {"enum", {"json", "csv"}}}}});
+  for (const QueryParam& q : kQueryParams)
+    if (q.path == r.path)
+      params.push_back({{"name", std::string(q.name)}, {"in", "query"}, {"required", false},
+                        {"description", std::string(q.description)}, {"schema", {{"type", "integer"}, {"minimum", 1}}}});
   if (!params.empty()) op["parameters"] = params;
   if (!r.request.empty())
     op["requestBody"] = {{"required", false}, {"content", {{"application/json", {{"schema", ref(r.request)}}}}}};

@@ -122,9 +122,18 @@ constexpr const char* kSchemas = R"json({
       "additionalProperties": false, "required": ["name"], "properties": {
         "name": {"type": "string", "minLength": 1},
         "patch": {"$ref": "#/components/schemas/SpecPatch"}}}}}},
-  "ComparisonRow": {"type": "object", "required": ["name", "cost", "max_position_error", "rms_position_error",
+  "ComparisonRow": {"allOf": [{"$ref": "#/components/schemas/RunFigures"},
+    {"type": "object", "required": ["name"], "properties": {"name": {"type": "string"}}}]},
+  "SessionMetrics": {"type": "object", "required": ["steps", "t", "metrics"],
+    "description": "the current run's comparison-table row, scored with the session's newest spec over steps 0..steps-1 (at most to the horizon N): J counts the stages flown and, at N, the terminal term",
+    "properties": {
+      "steps": {"type": "integer", "minimum": 0, "description": "states scored: z_0..z_{steps-1}"},
+      "t": {"type": "number", "description": "s, of the last state scored"},
+      "metrics": {"oneOf": [{"$ref": "#/components/schemas/RunFigures"}, {"type": "null"}],
+        "description": "null before the first step"}}},
+  "RunFigures": {"type": "object", "required": ["cost", "max_position_error", "rms_position_error",
       "max_abs_u", "saturated_steps", "settle_time"], "properties": {
-    "name": {"type": "string"}, "cost": {"type": ["number", "null"]},
+    "cost": {"type": ["number", "null"]},
     "max_position_error": {"type": ["number", "null"]}, "rms_position_error": {"type": ["number", "null"]},
     "max_abs_u": {"type": ["number", "null"]}, "saturated_steps": {"type": "integer"},
     "settle_time": {"type": ["number", "null"],

@@ -5,6 +5,7 @@
 #include "route_handlers.hpp"
 
 #include <charconv>
+#include <limits>
 #include <optional>
 
 #include "http_util.hpp"
@@ -54,6 +55,17 @@ std::optional<std::uint64_t> last_event_id(const httplib::Request& req) {
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), id);
   if (s.empty() || ec != std::errc() || end != s.data() + s.size()) return std::nullopt;  // ignore junk
   return id;
+}
+
+// ?steps=K: a whole number ≥ 1; absent, every recorded step.
+std::size_t steps_param(const httplib::Request& req) {
+  if (!req.has_param("steps")) return std::numeric_limits<std::size_t>::max();
+  const std::string s = req.get_param_value("steps");
+  std::size_t steps = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), steps);
+  if (s.empty() || ec != std::errc() || end != s.data() + s.size() || steps == 0)
+    throw invalid_field("steps", "must be a whole number ≥ 1");
+  return steps;
 }
 
 }  // namespace
@@ -137,6 +149,13 @@ void get_session_recording(const httplib::Request& req, httplib::Response& res, 
     res.set_content(recording_to_csv(recording), "text/csv; charset=utf-8");
   else
     res.set_content(recording_to_json(recording), "application/json");
+}
+
+// The live run's row of the comparison table, computed here with the server's definitions so the
+// page never re-derives them.
+void get_session_metrics(const httplib::Request& req, httplib::Response& res, RouteContext& c) {
+  const std::size_t steps = steps_param(req);
+  send_json(res, flown_row_to_json(session_at(req, c.sessions)->flown_row(steps)));
 }
 
 }  // namespace quadlab::server

@@ -8,9 +8,12 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "frame_buffer.hpp"
+#include "quadlab/compare.hpp"
+#include "quadlab/simulate.hpp"
 
 namespace quadlab::server {
 
@@ -43,11 +46,33 @@ class RunRecorder {
   }
 
   RunRecording snapshot() const { return RunRecording{steps_, total_, capacity_}; }
+  const std::vector<StepRecord>& steps() const { return steps_; }
 
  private:
   std::size_t capacity_;
   std::vector<StepRecord> steps_;
   std::uint64_t total_ = 0;
 };
+
+// A live run's row of the comparison table, over its first `steps` states (the last at time t).
+struct FlownRow {
+  std::size_t steps = 0;
+  double t = 0.0;
+  ComparisonRow row;
+};
+
+// The first `count` recorded steps as a trajectory to score (flown_row): the states z_0..z_m with
+// m = min(count − 1, N), the controls between them and their references. count ≥ 1.
+inline Trajectory flown_trajectory(std::span<const StepRecord> steps, int horizon, std::size_t count) {
+  const std::size_t states = std::min({count, steps.size(), static_cast<std::size_t>(horizon) + 1});
+  Trajectory tr;
+  for (std::size_t n = 0; n < states; ++n) {
+    tr.t.push_back(steps[n].t);
+    tr.z.push_back(steps[n].z);
+    tr.z_des.push_back(steps[n].z_des);
+    if (n + 1 < states) tr.u.push_back(steps[n].u);
+  }
+  return tr;
+}
 
 }  // namespace quadlab::server

@@ -103,6 +103,9 @@ class Session {
 
   // GET .../recording: a copy of every step of the current run, from step 0, up to the bound.
   RunRecording recording() const;
+  // GET .../metrics: the comparison row (flown_row, compare.hpp) of the current run's first
+  // `steps` recorded steps, up to step N, scored with the newest spec; nullopt before a step.
+  std::optional<FlownRow> flown_row(std::size_t steps) const;
 
   // Last request or stream close; the manager reaps sessions idle past the timeout.
   void touch();

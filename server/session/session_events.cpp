@@ -86,6 +86,18 @@ RunRecording Session::recording() const {
   return recording_.snapshot();  // a memcpy of at most record_capacity steps; formatted unlocked
 }
 
+std::optional<FlownRow> Session::flown_row(std::size_t steps) const {
+  Trajectory tr;
+  std::shared_ptr<const Spec> spec;
+  {
+    std::lock_guard lock(mutex_);
+    spec = spec_;
+    if (steps > 0) tr = flown_trajectory(recording_.steps(), spec->horizon, steps);
+  }
+  if (tr.z.empty()) return std::nullopt;
+  return FlownRow{tr.z.size(), tr.t.back(), quadlab::flown_row(*spec, tr)};
+}
+
 void Session::wait_events(StreamCursor& c, SessionClock::time_point frame_due, SessionClock::time_point deadline,
                           bool want_status, StreamBatch& b) const {
   std::unique_lock lock(mutex_);

@@ -17,6 +17,7 @@ add_executable(quadlab_api_tests
     test_serve_security.cpp
     test_sessions.cpp
     test_sessions_frame_buffer.cpp
+    test_sessions_metrics.cpp
     test_sessions_recording.cpp
     test_sessions_stream.cpp
     test_static.cpp

@@ -53,7 +53,7 @@ function wire() {
   });
   lqrInfo.init(gui.panel());
   pinView.init($('#pins'), {
-    liveLog: page.log, app: page.app, refresh: page.refreshPlots, saveUrl: page.saveUrl, toast: status.toast,
+    liveLog: page.log, app: page.app, sessionId: page.sessionId, refresh: page.refreshPlots, saveUrl: page.saveUrl, toast: status.toast,
   });
   // The Sweep tab takes the charts' place; a cell + seed opens as a new live session.
   sweepPanel.init($('#sweep'), { base: page.sweepBase, open: page.startScenario, toast: status.toast });

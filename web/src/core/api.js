@@ -54,6 +54,7 @@ export const command = (id, action, impulse) =>
   request('POST', `${session(id)}/commands`, impulse ? { action, impulse } : { action });
 /** Every step of the session's current run from step 0 (docs/API.md, GET .../recording). */
 export const recording = (id) => request('GET', `${session(id)}/recording?format=json`);
+export const sessionMetrics = (id, steps) => request('GET', `${session(id)}/metrics?steps=${steps}`);
 // keepalive lets the DELETE outlive the page when it is sent from `pagehide`.
 export const deleteSession = (id) => request('DELETE', session(id), undefined, { keepalive: true });
 

@@ -1,5 +1,5 @@
 // The bar and table under the charts: "pin run", "compare controllers", "clear pins", and one
-// row of figures (run_metrics.js) for the live run and for each pinned one, with its colour and
+// row of figures (the server's, figures.js) for the live run and for each pinned one, with its colour and
 // an unpin button. It shows what it is given and reports what the user did.
 
 const COLUMNS = [
@@ -53,7 +53,7 @@ function nameCell(row, name, colour) {
 }
 
 /**
- * rows: [{name, colour (null: the live run), metrics (run_metrics.js, null: no steps yet)}].
+ * rows: [{name, colour (null: the live run), metrics (figures.js, null: no steps yet)}].
  * state: {full (4 pins), comparing}.
  */
 export function show(rows, { full, comparing }) {

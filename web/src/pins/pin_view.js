@@ -6,7 +6,7 @@ import * as scene from '../scene/scene.js';
 import * as table from './pin_table.js';
 import { mergeSpec } from '../core/spec.js';
 import { logOfRun } from '../replay/saved_run.js';
-import { runMetrics } from './run_metrics.js';
+import { figuresOf, stepsToScore } from './figures.js';
 import { pinOverlay } from './pin_overlay.js';
 import {
   MAX_PINS, STORAGE_KEY, addPin, fromStorage, matchLink, removePin, stepsOfRun, toLink, toStorage,
@@ -19,20 +19,49 @@ let pins = [];
 let chartOverlay = pinOverlay(pins); // the pins' lines on the charts, made again when the pins change
 let comparing = false;
 let deps = {};
-let shownVersion = -1; // the live log's version and the spec the live row shows
+let shownVersion = -1; // the live log's version and the spec the live row was asked for
 let shownSpec = null;
+let liveFigures = null; // the server's figures for the live run, as last answered
+let asking = false; // one metrics request at a time
 let defaults = {}; // scenario name → its default spec (setDefaults)
 
 /**
  * root: the #pins section. d: {liveLog (RunLog), app() (the page state: scenario, overrides,
- * spec), refresh() (redraw the charts), saveUrl() (the link changed), toast(kind, text)}.
+ * spec), sessionId() (the live session's, null between sessions), refresh() (redraw the charts),
+ * saveUrl() (the link changed), toast(kind, text)}.
  */
 export function init(root, d) {
   deps = d;
   table.init(root, { pin, compare, clear: () => setPins([]), unpin: (name) => setPins(removePin(pins, name)) });
   setInterval(() => {
-    if (deps.liveLog.version !== shownVersion || deps.app().spec !== shownSpec) showTable();
+    if (deps.liveLog.version !== shownVersion || deps.app().spec !== shownSpec) askLiveFigures();
   }, TABLE_MS);
+  showTable();
+}
+
+// The server's figures for the run's first `steps` steps; null when there is no run to score.
+async function serverFigures(steps) {
+  const id = deps.sessionId();
+  if (!id || !steps) return null;
+  const answer = await api.sessionMetrics(id, steps);
+  return figuresOf(answer.metrics, answer.steps);
+}
+
+// The live row follows the run: the figures of every step drawn so far, from the server.
+async function askLiveFigures() {
+  if (asking) return;
+  asking = true;
+  const version = deps.liveLog.version;
+  const { spec } = deps.app();
+  try {
+    liveFigures = spec ? await serverFigures(stepsToScore(deps.liveLog, spec.horizon)) : null;
+    shownVersion = version;
+    shownSpec = spec;
+  } catch {
+    // a session replaced or gone meanwhile: the next tick asks the new one
+  } finally {
+    asking = false;
+  }
   showTable();
 }
 
@@ -60,23 +89,14 @@ function setPins(next) {
   showTable();
 }
 
-// A pin's steps never change: its figures are computed once.
-const figures = new WeakMap();
-function pinMetrics(p) {
-  if (!figures.has(p.log)) figures.set(p.log, runMetrics(p.log, p.spec));
-  return figures.get(p.log);
-}
-
 function showTable() {
-  shownVersion = deps.liveLog.version;
-  const { spec } = deps.app();
-  shownSpec = spec;
-  const live = { name: 'live run', colour: null, metrics: spec && runMetrics(deps.liveLog, spec) };
-  const rows = pins.map((p) => ({ name: p.name, colour: p.colour, metrics: pinMetrics(p) }));
+  const live = { name: 'live run', colour: null, metrics: liveFigures };
+  const rows = pins.map((p) => ({ name: p.name, colour: p.colour, metrics: p.metrics ?? null }));
   table.show([live, ...rows], { full: pins.length >= MAX_PINS, comparing });
 }
 
-function pin() {
+// The live run so far, with the server's figures for exactly the steps kept.
+async function pin() {
   const { scenario, overrides, spec } = deps.app();
   if (!spec || !deps.liveLog.length) {
     deps.toast('info', 'Nothing to pin yet: the run has no steps.');
@@ -86,7 +106,14 @@ function pin() {
     deps.toast('info', `At most ${MAX_PINS} pins: unpin one first.`);
     return;
   }
-  setPins(addPin(pins, { scenario, overrides, spec, log: stepsOfRun(deps.liveLog, spec.horizon), defaults: defaults[scenario] }));
+  const log = stepsOfRun(deps.liveLog, spec.horizon);
+  let metrics = null;
+  try {
+    metrics = await serverFigures(stepsToScore(log, spec.horizon));
+  } catch (err) {
+    deps.toast('warn', `The pin's figures could not be scored (${err.message}).`);
+  }
+  setPins(addPin(pins, { scenario, overrides, spec, log, metrics }));
 }
 
 // The solve gate may be busy (429 with Retry-After): try again a few times.
@@ -112,7 +139,9 @@ async function compare() {
     let next = [];
     for (const [i, run] of answer.runs.entries()) {
       const name = `${scenario} · ${variants[i].name}`;
-      next = addPin(next, { name, scenario, overrides: mergeSpec(overrides, variants[i].patch), spec: run.spec, log: logOfRun(run) });
+      const log = logOfRun(run);
+      const metrics = figuresOf(answer.table[i], log.length);
+      next = addPin(next, { name, scenario, overrides: mergeSpec(overrides, variants[i].patch), spec: run.spec, log, metrics });
     }
     comparing = false;
     setPins(next);
@@ -123,10 +152,14 @@ async function compare() {
   }
 }
 
-// A link's pin that local storage does not hold: its settings flown again.
+// A link's pin that local storage does not hold: its settings flown again, as a comparison of
+// one so that the server scores it.
 async function flyAgain({ name, scenario, overrides }) {
-  const run = await withRetry(() => api.run(mergeSpec({ scenario }, overrides)));
-  return { name, scenario, overrides, spec: run.spec, log: logOfRun(run) };
+  const doc = { base: mergeSpec({ scenario }, overrides), variants: [{ name: 'pin', patch: {} }] };
+  const answer = await withRetry(() => api.compare(doc));
+  const [run] = answer.runs;
+  const log = logOfRun(run);
+  return { name, scenario, overrides, spec: run.spec, log, metrics: figuresOf(answer.table[0], log.length) };
 }
 
 /**

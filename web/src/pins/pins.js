@@ -1,6 +1,7 @@
 // Pinned runs: up to four kept runs, each with its colour and a name saying what changed, their
 // steps (a RunLog) and the spec they flew. Pure: every function returns new values. A pin is
-//   {name, colour, scenario, overrides (the edits on the scenario's defaults), spec, log}.
+//   {name, colour, scenario, overrides (the edits on the scenario's defaults), spec, log, metrics
+//    (the server's figures for the log, figures.js)}.
 // Local storage keeps the steps; a link keeps only what flies the run again (name, scenario, overrides).
 import { RunLog } from '../core/state.js';
 import { logOfRun } from '../replay/saved_run.js';
@@ -41,7 +42,7 @@ function stored(pin) {
   const { log } = pin;
   const rows = (cols) => log.n.map((_, i) => cols.map((c) => c[i]));
   return {
-    name: pin.name, colour: pin.colour, scenario: pin.scenario, overrides: pin.overrides, spec: pin.spec,
+    name: pin.name, colour: pin.colour, scenario: pin.scenario, overrides: pin.overrides, spec: pin.spec, metrics: pin.metrics ?? null,
     run: { n: log.n, t: log.t, z: rows(log.z), u: rows(log.u), z_des: rows(log.zDes) },
   };
 }
