@@ -1,4 +1,5 @@
 # The server: layers that are CMake targets, each depending only on the ones below it.
+#   runtime  what the layers above share: the solve gate, the bounded ring (core and threads only)
 #   session  live sessions: clock, commands, re-planner, event rings (core and threads only)
 #   sweep    Monte-Carlo sweeps on a thread pool (core and threads only)
 #   codec    JSON ↔ core and session types, validation, the error shape (nlohmann)
@@ -14,6 +15,7 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_package(Threads REQUIRED)
 
+add_subdirectory(runtime)
 add_subdirectory(session)
 add_subdirectory(sweep)
 add_subdirectory(codec)

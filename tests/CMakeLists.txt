@@ -43,7 +43,7 @@ if(QUADLAB_BUILD_SERVER)
     set_tests_properties(readme_examples PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)  # live sessions' timing
   endif()
   add_test(NAME server_layers COMMAND ${CMAKE_COMMAND} -DSERVER=${PROJECT_SOURCE_DIR}/server
-           -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
+           -DINCLUDE=${PROJECT_SOURCE_DIR}/include -P ${CMAKE_CURRENT_SOURCE_DIR}/layers/check_layers.cmake)
 endif()
 if(QUADLAB_FUZZ AND QUADLAB_BUILD_SERVER)  # -DQUADLAB_FUZZ=ON: libFuzzer targets (clang, scripts/fuzz.sh)
   add_subdirectory(fuzz)

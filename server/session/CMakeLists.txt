@@ -7,4 +7,4 @@ add_library(quadlab_session STATIC
   session_manager.cpp
   session_replan.cpp)
 target_include_directories(quadlab_session PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(quadlab_session PUBLIC quadlab::core Threads::Threads)
+target_link_libraries(quadlab_session PUBLIC quadlab_runtime quadlab::core Threads::Threads)

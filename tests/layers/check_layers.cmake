@@ -1,7 +1,8 @@
 # Fails when a server layer includes a layer above it (README, "Code"):
-#   session ← sweep ← codec ← http ← cli, and only http/httplib_include.hpp includes httplib.h.
-# Run as: cmake -DSERVER=<repo>/server -P check_layers.cmake
-set(layers session sweep codec http cli)
+#   runtime ← session ← sweep ← codec ← http ← cli, and only http/httplib_include.hpp includes
+# httplib.h; and when a header of the core library (include/quadlab) includes a threading header.
+# Run as: cmake -DSERVER=<repo>/server -DINCLUDE=<repo>/include -P check_layers.cmake
+set(layers runtime session sweep codec http cli)
 set(failures "")
 
 # The header names of each layer (headers are included by name, without a folder).
@@ -10,8 +11,8 @@ foreach(layer IN LISTS layers)
   set(headers_${layer} ${headers})
 endforeach()
 
-function(forbid layer pattern why)
-  file(GLOB sources ${SERVER}/${layer}/*.hpp ${SERVER}/${layer}/*.cpp)
+# Each of `sources` that includes a header matching `pattern` is a failure.
+function(forbid_in sources pattern why)
   foreach(source IN LISTS sources)
     file(STRINGS ${source} hits REGEX "^[ \t]*#[ \t]*include[ \t]*[<\"](${pattern})[>\"]")
     if(hits)
@@ -19,6 +20,12 @@ function(forbid layer pattern why)
       set(failures ${failures} PARENT_SCOPE)
     endif()
   endforeach()
+endfunction()
+
+function(forbid layer pattern why)
+  file(GLOB sources ${SERVER}/${layer}/*.hpp ${SERVER}/${layer}/*.cpp)
+  forbid_in("${sources}" "${pattern}" "${why}")
+  set(failures ${failures} PARENT_SCOPE)
 endfunction()
 
 # Each layer may not include the headers of the layers above it.
@@ -31,6 +38,19 @@ foreach(layer IN LISTS layers)
     forbid(${layer} "${alternatives}" "a header of a layer above ${layer}")
   endif()
   list(APPEND above ${headers_${layer}})
+endforeach()
+
+# The runtime layer includes the standard library, Eigen, the core library and itself, nothing else.
+file(GLOB runtime_sources ${SERVER}/runtime/*.hpp ${SERVER}/runtime/*.cpp)
+string(REPLACE "." "\\." runtime_headers "${headers_runtime}")
+string(REPLACE ";" "|" runtime_headers "${runtime_headers}")
+foreach(source IN LISTS runtime_sources)
+  file(STRINGS ${source} includes REGEX "^[ \t]*#[ \t]*include")
+  foreach(line IN LISTS includes)
+    if(NOT line MATCHES "^[ \t]*#[ \t]*include[ \t]*(<[a-z_]+>|<Eigen/[A-Za-z]+>|\"quadlab/[a-z_]+\\.hpp\"|\"(${runtime_headers})\")")
+      list(APPEND failures "${source}: ${line} (the runtime layer is std, Eigen and the core library only)")
+    endif()
+  endforeach()
 endforeach()
 
 forbid(session "nlohmann/[^>\"]*|httplib\\.h|CLI/[^>\"]*" "the session layer is core and threads only")
@@ -49,13 +69,20 @@ endforeach()
 
 # The top level holds main.cpp, CMakeLists.txt and the layers' folders only.
 file(GLOB top RELATIVE ${SERVER} ${SERVER}/*)
-list(REMOVE_ITEM top main.cpp CMakeLists.txt session sweep codec http cli)
+list(REMOVE_ITEM top main.cpp CMakeLists.txt runtime session sweep codec http cli)
 if(top)
   list(APPEND failures "server/ has files outside the layers: ${top}")
 endif()
+
+# The core library stays free of threads: the server layers bring them.
+file(GLOB_RECURSE core_headers ${INCLUDE}/quadlab/*.hpp)
+if(NOT core_headers)
+  list(APPEND failures "no headers under ${INCLUDE}/quadlab (pass -DINCLUDE=<repo>/include)")
+endif()
+forbid_in("${core_headers}" "thread|mutex|condition_variable|atomic|future" "the core library has no threads")
 
 if(failures)
   list(JOIN failures "\n  " report)
   message(FATAL_ERROR "layering violations:\n  ${report}")
 endif()
-message(STATUS "server layers: session ← sweep ← codec ← http ← cli, no include upward")
+message(STATUS "server layers: runtime ← session ← sweep ← codec ← http ← cli, no include upward; include/quadlab has no threads")
