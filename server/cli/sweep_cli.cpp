@@ -14,6 +14,7 @@
 #include "json_parse.hpp"
 #include "sweep_codec.hpp"
 #include "sweep_pool.hpp"
+#include "sweep_row_writer.hpp"
 
 namespace quadlab::server {
 
@@ -78,21 +79,27 @@ int run_sweep_file(const SweepOptions& o, std::ostream& out, std::ostream& err) 
 
   std::ofstream rows_file;
   const bool csv = o.out.size() >= 4 && o.out.compare(o.out.size() - 4, 4, ".csv") == 0;
+  SweepRowWriter writer(csv ? RowsFormat::csv : RowsFormat::json_lines);
   if (!o.out.empty()) {
     rows_file.open(o.out, std::ios::binary | std::ios::trunc);
     if (!rows_file) throw ApiError(ErrorCode::bad_input, "cannot write " + o.out, "--out");
-    if (csv) rows_file << rows_csv_header();
+    rows_file << writer.begin();
   }
   SweepAggregator aggregator(static_cast<int>(sweep.seeds.size()));
   ProgressPrinter progress(err, o.progress_terminal);
   SweepPoolOptions pool;
   pool.jobs = o.jobs;
+  std::string line;
   run_sweep_pool(sweep, range, pool, [&](long long, const SweepRow& row) {
     aggregator.add(row);
-    if (rows_file.is_open()) rows_file << (csv ? row_to_csv(row) : row_to_json_line(row) + '\n');
+    if (!rows_file.is_open()) return;
+    line.clear();
+    writer.append(line, row);
+    rows_file << line;
   }, [&](const SweepProgress& p) { progress(p); });
   progress.finish();
   if (rows_file.is_open()) {
+    rows_file << writer.end();
     rows_file.close();
     if (!rows_file) throw ApiError(ErrorCode::bad_input, "cannot write " + o.out, "--out");
   }

@@ -8,6 +8,8 @@ add_library(quadlab_codec STATIC
   spec_codec.cpp
   spec_validate.cpp
   sweep_codec.cpp
+  sweep_grid.cpp
+  sweep_row_writer.cpp
   compare_codec.cpp
   sweep_view_codec.cpp)
 target_include_directories(quadlab_codec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

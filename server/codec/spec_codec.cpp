@@ -43,19 +43,6 @@ json segment_to_json(const Segment& s) {
   return {{"from", s.from}, {"to", s.to}, {"Q", vec(s.Q)}, {"target", vec(s.target)}};
 }
 
-// A segment is whole, not a merge: from, to and Q are required, target defaults to the origin.
-Segment segment_from_json(const json& v, const std::string& path) {
-  f::expect_object(v, path, {"from", "to", "Q", "target"});
-  for (const char* key : {"from", "to", "Q"})
-    if (!v.contains(key)) throw invalid_field(f::member(path, key), "is required");
-  Segment s;
-  s.from = f::integer(v["from"], f::member(path, "from"));
-  s.to = f::integer(v["to"], f::member(path, "to"));
-  s.Q = f::vec6(v["Q"], f::member(path, "Q"));
-  if (v.contains("target")) s.target = f::vec6(v["target"], f::member(path, "target"));
-  return s;
-}
-
 void merge_model(ModelParams& m, const json& v, const std::string& path) {
   f::expect_object(v, path, {"mass", "inertia", "arm", "gravity", "dt", "integrator"});
   for (const auto& [key, x] : v.items()) {
@@ -138,6 +125,18 @@ Spec starting_point(const Spec& base, const json& partial) {
 }
 
 }  // namespace
+
+Segment segment_from_json(const json& v, const std::string& path) {
+  f::expect_object(v, path, {"from", "to", "Q", "target"});
+  for (const char* key : {"from", "to", "Q"})
+    if (!v.contains(key)) throw invalid_field(f::member(path, key), "is required");
+  Segment s;
+  s.from = f::integer(v["from"], f::member(path, "from"));
+  s.to = f::integer(v["to"], f::member(path, "to"));
+  s.Q = f::vec6(v["Q"], f::member(path, "Q"));
+  if (v.contains("target")) s.target = f::vec6(v["target"], f::member(path, "target"));
+  return s;
+}
 
 json model_to_json(const ModelParams& m) {
   return {{"mass", m.mass},       {"inertia", m.inertia}, {"arm", m.arm},

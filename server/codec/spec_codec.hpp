@@ -24,6 +24,10 @@ nlohmann::json scenarios_to_json();
 // base.scenario starts over from that scenario's defaults, so {"scenario": "flip"} means the flip.
 Spec merge_spec(const Spec& base, const nlohmann::json& partial);
 
+// One controller.schedule segment, read whole (not merged): from, to and Q are required, target
+// defaults to the origin; fields are named under `path`. Ranges are validate()'s.
+Segment segment_from_json(const nlohmann::json& v, const std::string& path);
+
 // As merge_spec, over the defaults of partial["scenario"] (default "hover"); an unknown scenario is
 // a 422 on field "scenario".
 Spec spec_from_json(const nlohmann::json& partial);

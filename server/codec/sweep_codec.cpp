@@ -1,15 +1,15 @@
-// Sweeps as JSON. A grid value is applied by writing it into the base spec's JSON at its path and
-// merging that over the base with merge_spec, so every value passes the same validation as a spec
-// sent to POST /api/runs, and its errors are re-named under grid["path"][i].
+// Sweeps as JSON. A grid value is read into the base spec at its path as merge_spec reads any
+// partial spec (sweep_grid.hpp), so every value passes the same validation as a spec sent to
+// POST /api/runs, and its errors are re-named under grid["path"][i].
 #include "sweep_codec.hpp"
 
-#include <cctype>
 #include <set>
 #include <variant>
 
 #include "json_fields.hpp"
 #include "number_format.hpp"
 #include "spec_codec.hpp"
+#include "sweep_grid.hpp"
 #include "sweep_row_fields.hpp"
 
 namespace quadlab::server {
@@ -18,61 +18,6 @@ using nlohmann::json;
 namespace f = fields;
 
 namespace {
-
-std::string axis_field(const std::string& path) { return "grid[\"" + path + "\"]"; }
-
-// One step of a path: a key ("controller") or an index ([0]).
-struct PathStep {
-  std::string key;  // empty for an index
-  std::size_t index = 0;
-};
-
-// ident ('.' ident | '[' digits ']')*, ident = [A-Za-z_][A-Za-z0-9_]*.
-std::vector<PathStep> parse_path(const std::string& path) {
-  const std::string field = axis_field(path);
-  std::vector<PathStep> steps;
-  std::size_t i = 0;
-  const auto ident = [&] {
-    const std::size_t start = i;
-    while (i < path.size() && (std::isalnum(static_cast<unsigned char>(path[i])) || path[i] == '_')) ++i;
-    if (i == start || std::isdigit(static_cast<unsigned char>(path[start])))
-      throw invalid_field(field, "is not a spec path (like controller.Q[0] or model.mass)");
-    steps.push_back({path.substr(start, i - start), 0});
-  };
-  ident();
-  while (i < path.size()) {
-    if (path[i] == '.') {
-      ++i;
-      ident();
-    } else if (path[i] == '[') {
-      const std::size_t start = ++i;
-      while (i < path.size() && std::isdigit(static_cast<unsigned char>(path[i]))) ++i;
-      if (i == start || i - start > 6 || i >= path.size() || path[i] != ']')
-        throw invalid_field(field, "is not a spec path (like controller.Q[0] or model.mass)");
-      steps.push_back({{}, std::stoul(path.substr(start, i - start))});
-      ++i;
-    } else {
-      throw invalid_field(field, "is not a spec path (like controller.Q[0] or model.mass)");
-    }
-  }
-  return steps;
-}
-
-// The value at `steps` inside a complete spec's JSON; 422 on the axis when there is none.
-json& locate(json& spec, const std::vector<PathStep>& steps, const std::string& path) {
-  json* at = &spec;
-  for (const PathStep& s : steps) {
-    if (!s.key.empty()) {
-      if (!at->is_object() || !at->contains(s.key)) throw invalid_field(axis_field(path), "is not a field of the spec");
-      at = &(*at)[s.key];
-    } else {
-      if (!at->is_array() || s.index >= at->size())
-        throw invalid_field(axis_field(path), "indexes past the end of an array of the spec (or into a non-array)");
-      at = &(*at)[s.index];
-    }
-  }
-  return *at;
-}
 
 std::string prefixed(const std::string& prefix, const std::string& field) {
   return field.empty() ? prefix : prefix + "." + field;
@@ -111,6 +56,34 @@ double metric_from_json(const json& v, const std::string& path) {
   return v.is_null() ? INFINITY : f::number(v, path);
 }
 
+// Cells: every combination, checked together (e.g. horizon × max_iterations). An axis whose path
+// lies inside another's (controller.Q[0] inside controller) is copied first, so the outer one
+// wins, as when both are written into one partial spec.
+void make_cells(SweepRequest& req, const Spec& base, const std::vector<GridPath>& paths,
+                const std::vector<std::vector<Spec>>& applied, long long cells) {
+  long long steps_total = 0;
+  req.sweep.cells.reserve(static_cast<std::size_t>(cells));
+  for (int c = 0; c < cells; ++c) {
+    Spec cell = base;
+    int rest = c;
+    for (std::size_t a = req.axes.size(); a-- > 0;) {  // sorted paths: an outer one comes first
+      const auto n = static_cast<int>(applied[a].size());
+      paths[a].copy(applied[a][static_cast<std::size_t>(rest % n)], cell);
+      rest /= n;
+    }
+    try {
+      validate(cell);
+    } catch (const ApiError& e) {
+      throw invalid_field("grid", "cell " + std::to_string(c) + " " + cell_values(req, c).dump() + ": " +
+                                      (e.field.empty() ? "" : e.field + " ") + e.what());
+    }
+    req.sweep.cells.push_back(std::move(cell));
+    steps_total += static_cast<long long>(req.sweep.cells.back().horizon) * static_cast<long long>(req.sweep.seeds.size());
+    if (steps_total > kMaxSweepSteps)
+      throw invalid_field("seeds", "Σ horizon × seeds over the cells is over " + std::to_string(kMaxSweepSteps) + " steps");
+  }
+}
+
 }  // namespace
 
 SweepRequest parse_sweep(const json& doc) {
@@ -131,35 +104,30 @@ SweepRequest parse_sweep(const json& doc) {
 
   // Axes: paths and sizes first (so an oversized grid is refused before any value is checked),
   // then each value alone over the base.
-  const json base_json = spec_to_json(base);
-  std::vector<std::vector<PathStep>> steps;
+  std::vector<GridPath> paths;
   long long cells = 1;
   if (doc.contains("grid")) {
     const json& grid = doc["grid"];
     if (!grid.is_object()) throw invalid_field("grid", "must be an object of spec path → list of values");
     for (const auto& [path, values] : grid.items()) {  // nlohmann objects iterate in key order
-      const std::string field = axis_field(path);
+      const std::string field = grid_field(path);
       if (path == "scenario" || path == "disturbance.seed")
         throw invalid_field(field, path == "scenario" ? "cannot vary: sweep one scenario, via base"
                                                       : "cannot vary: the seeds are the sweep's \"seeds\"");
-      std::vector<PathStep> s = parse_path(path);
-      json probe = base_json;
-      locate(probe, s, path);
+      paths.emplace_back(path, base);
       if (!values.is_array() || values.empty()) throw invalid_field(field, "must be a non-empty list of values");
       cells *= static_cast<long long>(values.size());
       if (cells > kMaxSweepCells)
         throw invalid_field("grid", "has more than " + std::to_string(kMaxSweepCells) + " cells (the product of the lists' lengths)");
       req.axes.push_back({path, values.get<std::vector<json>>()});
-      steps.push_back(std::move(s));
     }
   }
+  std::vector<std::vector<Spec>> applied(req.axes.size());  // per axis, the base with each value
   for (std::size_t a = 0; a < req.axes.size(); ++a) {
-    const std::string field = axis_field(req.axes[a].path);
+    const std::string field = grid_field(req.axes[a].path);
     for (std::size_t i = 0; i < req.axes[a].values.size(); ++i) {
-      json patched = base_json;
-      locate(patched, steps[a], req.axes[a].path) = req.axes[a].values[i];
       try {
-        merge_spec(base, patched);
+        applied[a].push_back(paths[a].apply(base, req.axes[a].values[i]));
       } catch (const ApiError& e) {
         throw invalid_field(f::element(field, i), (e.field.empty() ? "" : e.field + " ") + e.what());
       }
@@ -167,41 +135,22 @@ SweepRequest parse_sweep(const json& doc) {
   }
   if (cells * static_cast<long long>(req.sweep.seeds.size()) > kMaxSweepRuns)
     throw invalid_field("seeds", "cells × seeds is over " + std::to_string(kMaxSweepRuns) + " runs");
-
-  // Cells: every combination, checked together (e.g. horizon × max_iterations).
-  long long steps_total = 0;
-  req.sweep.cells.reserve(static_cast<std::size_t>(cells));
-  for (int c = 0; c < cells; ++c) {
-    json patched = base_json;
-    int rest = c;
-    for (std::size_t a = req.axes.size(); a-- > 0;) {
-      const int n = static_cast<int>(req.axes[a].values.size());
-      locate(patched, steps[a], req.axes[a].path) = req.axes[a].values[rest % n];
-      rest /= n;
-    }
-    try {
-      req.sweep.cells.push_back(merge_spec(base, patched));
-    } catch (const ApiError& e) {
-      throw invalid_field("grid", "cell " + std::to_string(c) + " " + cell_values(req, c).dump() + ": " +
-                                      (e.field.empty() ? "" : e.field + " ") + e.what());
-    }
-    steps_total += static_cast<long long>(req.sweep.cells.back().horizon) * static_cast<long long>(req.sweep.seeds.size());
-    if (steps_total > kMaxSweepSteps)
-      throw invalid_field("seeds", "Σ horizon × seeds over the cells is over " + std::to_string(kMaxSweepSteps) + " steps");
-  }
+  make_cells(req, base, paths, applied, cells);
   return req;
 }
 
-json cell_values(const SweepRequest& req, int cell) {
+json cell_values(const std::vector<GridAxis>& axes, int cell) {
   json out = json::object();
   int rest = cell;
-  for (std::size_t a = req.axes.size(); a-- > 0;) {
-    const int n = static_cast<int>(req.axes[a].values.size());
-    out[req.axes[a].path] = req.axes[a].values[rest % n];
+  for (std::size_t a = axes.size(); a-- > 0;) {
+    const int n = static_cast<int>(axes[a].values.size());
+    out[axes[a].path] = axes[a].values[rest % n];
     rest /= n;
   }
   return out;
 }
+
+json cell_values(const SweepRequest& req, int cell) { return cell_values(req.axes, cell); }
 
 // Each field's encoding follows its member's type (sweep_row_fields.hpp).
 

@@ -30,11 +30,18 @@ struct SweepRequest {
   std::vector<GridAxis> axes;  // sorted by path; cell c's value index on axis a: see cell_values
 };
 
+// A running sweep's labels, kept as parsed (a SweepJob holds them unseen) and encoded when served.
+struct SweepLabels {
+  std::vector<GridAxis> axes;
+  std::size_t cells = 0;
+};
+
 // Throws ApiError 422 naming the field: "base.controller.R[1]", "grid[\"controller.Qx\"]",
 // "grid[\"model.mass\"][2]", "seeds[3]", "seeds", "grid"...
 SweepRequest parse_sweep(const nlohmann::json& document);
 
 // {"controller.R": [1, 1], "model.mass": 0.5}: the grid values of cell c.
+nlohmann::json cell_values(const std::vector<GridAxis>& axes, int cell);
 nlohmann::json cell_values(const SweepRequest& request, int cell);
 
 // One row as a JSON object (docs: "Rows"); +∞ metrics as null. row_from_json reads it back exactly

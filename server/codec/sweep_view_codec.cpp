@@ -4,21 +4,24 @@ namespace quadlab::server {
 
 using nlohmann::json;
 
-SweepLabels sweep_labels(const SweepRequest& request) {
-  SweepLabels labels;
-  json axes = json::array();
-  for (const GridAxis& a : request.axes) axes.push_back({{"path", a.path}, {"values", a.values}});
-  labels.axes = axes.dump();
-  labels.cell_values.reserve(request.sweep.cells.size());
-  for (std::size_t c = 0; c < request.sweep.cells.size(); ++c)
-    labels.cell_values.push_back(cell_values(request, static_cast<int>(c)).dump());
-  return labels;
+namespace {
+
+json axes_to_json(const std::vector<GridAxis>& axes) {
+  json out = json::array();
+  for (const GridAxis& a : axes) out.push_back({{"path", a.path}, {"values", a.values}});
+  return out;
+}
+
+}  // namespace
+
+std::shared_ptr<const SweepLabels> sweep_labels(const SweepRequest& request) {
+  return std::make_shared<const SweepLabels>(SweepLabels{request.axes, request.sweep.cells.size()});
 }
 
 json labelled_cell(const SweepLabels& labels, const CellAggregate& cell) {
   json out = cell_aggregate_to_json(cell);
   const auto c = static_cast<std::size_t>(cell.cell);
-  out["values"] = c < labels.cell_values.size() ? json::parse(labels.cell_values[c]) : json::object();
+  out["values"] = c < labels.cells ? cell_values(labels.axes, cell.cell) : json::object();
   return out;
 }
 
@@ -40,7 +43,7 @@ json sweep_progress_to_json(const SweepSnapshot& s) {
 json sweep_view_to_json(const SweepJob& job, const SweepSnapshot& s) {
   json view = sweep_progress_to_json(s);
   view["id"] = job.id();
-  view["axes"] = json::parse(job.labels().axes);
+  view["axes"] = axes_to_json(job.labels().axes);
   view["aggregates"] = labelled_aggregates(job.labels(), s.cells);
   if (s.state == SweepState::failed) view["error"] = s.error;
   return view;

@@ -1,6 +1,8 @@
 #pragma once
 // JSON of the sweeps the server runs (docs/API.md, "Sweeps"): their view, their events and the
 // labels a SweepJob is given. Each cell aggregate carries "values", its place on the grid.
+#include <memory>
+
 #include <nlohmann/json.hpp>
 
 #include "sweep_codec.hpp"
@@ -8,8 +10,8 @@
 
 namespace quadlab::server {
 
-// The axes ([{"path", "values"}]) and each cell's cell_values, as JSON text.
-SweepLabels sweep_labels(const SweepRequest& request);
+// The grid's axes, for a SweepJob to keep.
+std::shared_ptr<const SweepLabels> sweep_labels(const SweepRequest& request);
 
 // A cell aggregate with "values": {path: value}.
 nlohmann::json labelled_cell(const SweepLabels& labels, const CellAggregate& cell);

@@ -141,7 +141,6 @@ SweepManagerConfig sweep_config(const AppConfig& c, SolveGate& gate) {
   s.max_running = c.max_running_sweeps;
   s.jobs = c.sweep_jobs;
   s.gate = &gate;
-  s.encode_row = row_to_json_line;  // the rows file is the CLI's JSON lines; CSV is made when served
   return s;
 }
 

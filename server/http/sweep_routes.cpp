@@ -27,7 +27,7 @@ void post_sweep(const httplib::Request& req, httplib::Response& res, RouteContex
   SweepRequest request = parse_sweep(read_json_body(req));
   const long long runs = request.sweep.runs();
   const std::size_t cells = request.sweep.cells.size();
-  SweepLabels labels = sweep_labels(request);
+  std::shared_ptr<const SweepLabels> labels = sweep_labels(request);
   const std::shared_ptr<SweepJob> job = c.sweeps.create(std::move(request.sweep), std::move(labels));
   if (!job) {
     res.set_header("Retry-After", kRetryAfterSeconds);

@@ -2,10 +2,10 @@
 // pattern: each call waits (with a timeout) or reads a bounded piece, then writes with no lock held.
 #include "sweep_streams.hpp"
 
-#include <fstream>
 #include <string>
+#include <vector>
 
-#include "sweep_codec.hpp"
+#include "sweep_row_writer.hpp"
 #include "sweep_view_codec.hpp"
 
 namespace quadlab::server {
@@ -67,29 +67,23 @@ class SweepEventStream {
   SweepJob::Clock::time_point next_progress_ = SweepJob::Clock::now();
 };
 
-// The first `extent.rows` lines of the rows file (JSON lines), re-encoded as asked.
+// The first `extent.rows` rows of the rows file, encoded as asked while they are sent.
 class RowsReader {
  public:
   RowsReader(std::shared_ptr<SweepJob> job, bool csv)
-      : job_(std::move(job)), csv_(csv), extent_(job_->flush_rows()), in_(job_->rows_path(), std::ios::binary) {}
+      : job_(std::move(job)),
+        writer_(csv ? RowsFormat::csv : RowsFormat::json_array),
+        file_(job_->rows_path(), job_->flush_rows().rows) {}  // no further: later rows may be half-written
 
   bool pump(httplib::DataSink& sink) {
-    constexpr int kLinesPerCall = 512;  // about 100 KB of JSON: bounded memory per call
+    constexpr std::size_t kRowsPerCall = 512;  // about 100 KB of JSON: bounded memory per call
     std::string out;
-    if (first_) out += csv_ ? rows_csv_header() : "[";
-    std::string line;
-    for (int n = 0; n < kLinesPerCall && sent_ < extent_.rows; ++n, ++sent_) {
-      if (!std::getline(in_, line)) break;  // the file went away under us: end with what we have
-      if (csv_) {
-        out += row_to_csv(row_from_json(json::parse(line), "row"));
-      } else {
-        if (!first_ || n > 0) out += ',';
-        out += line;
-      }
-    }
+    if (first_) out += writer_.begin();
     first_ = false;
-    const bool last = sent_ >= extent_.rows || !in_;
-    if (last && !csv_) out += "]";
+    // No rows read: the end, or the file went away under us (end with what we have).
+    const bool last = !file_.next(rows_, kRowsPerCall) || file_.done();
+    for (const SweepRow& row : rows_) writer_.append(out, row);
+    if (last) out += writer_.end();
     if (!out.empty() && !sink.write(out.data(), out.size())) return false;
     if (last) sink.done();
     return true;
@@ -97,10 +91,9 @@ class RowsReader {
 
  private:
   std::shared_ptr<SweepJob> job_;
-  bool csv_;
-  SweepJob::RowsExtent extent_;  // read no further: rows after it may be half-written
-  std::ifstream in_;
-  long long sent_ = 0;
+  SweepRowWriter writer_;
+  RowsFileReader file_;
+  std::vector<SweepRow> rows_;
   bool first_ = true;
 };
 

@@ -11,6 +11,7 @@ namespace {
 // Rows gather in memory up to this much before a write: one syscall per few hundred rows, and
 // never more than this in RAM per sweep.
 constexpr std::size_t kRowBufferBytes = 64 * 1024;
+constexpr std::size_t kRowBufferRows = kRowBufferBytes / sizeof(SweepRow);
 
 double eta(double elapsed_s, long long done, long long total) {
   return done > 0 ? elapsed_s * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
@@ -18,14 +19,15 @@ double eta(double elapsed_s, long long done, long long total) {
 
 }  // namespace
 
-SweepJob::SweepJob(std::string id, Sweep sweep, SweepLabels labels, std::filesystem::path rows_file, RowEncoder encode)
+SweepJob::SweepJob(std::string id, Sweep sweep, std::shared_ptr<const SweepLabels> labels,
+                   std::filesystem::path rows_file)
     : id_(std::move(id)),
       sweep_(std::move(sweep)),
       labels_(std::move(labels)),
       rows_path_(std::move(rows_file)),
-      encode_(std::move(encode)),
       file_(rows_path_, std::ios::binary | std::ios::trunc) {
   if (!file_) throw std::runtime_error("cannot create the rows file " + rows_path_.string());
+  buffer_.reserve(kRowBufferRows);
 }
 
 SweepSnapshot SweepJob::snapshot(std::size_t cells_from) const {
@@ -54,7 +56,7 @@ SweepSnapshot SweepJob::wait(std::uint64_t seen, std::size_t cells_from, Clock::
   return snapshot(cells_from);
 }
 
-SweepJob::RowsExtent SweepJob::flush_rows() {
+RowsExtent SweepJob::flush_rows() {
   const std::lock_guard lock(mutex_);
   write_buffer();
   return written_;
@@ -93,13 +95,10 @@ void SweepJob::run(SweepPoolOptions options) {
 
 // One call at a time, in run order (run_sweep_pool's contract): the rows of a cell arrive together.
 void SweepJob::on_row(long long k, const SweepRow& row) {
-  std::string line = encode_(row);  // outside the lock: readers of the state never wait on it
-  line += '\n';
   const std::lock_guard lock(mutex_);
-  buffer_ += line;
-  ++buffered_rows_;
+  buffer_.push_back(row);
   ++done_;
-  if (buffer_.size() >= kRowBufferBytes) write_buffer();
+  if (buffer_.size() >= kRowBufferRows) write_buffer();
   cell_rows_.push_back(row);
   if ((k + 1) % static_cast<long long>(sweep_.seeds.size()) == 0) {
     cells_.push_back(aggregate_cell(std::move(cell_rows_)));
@@ -110,13 +109,10 @@ void SweepJob::on_row(long long k, const SweepRow& row) {
 
 void SweepJob::write_buffer() {
   if (buffer_.empty() || !file_.is_open()) return;
-  file_.write(buffer_.data(), static_cast<std::streamsize>(buffer_.size()));
-  file_.flush();
-  if (!file_) throw std::runtime_error("cannot write the rows file " + rows_path_.string());
-  written_.bytes += buffer_.size();
-  written_.rows += buffered_rows_;
+  append_rows(file_, buffer_, rows_path_);
+  written_.bytes += buffer_.size() * sizeof(SweepRow);
+  written_.rows += static_cast<long long>(buffer_.size());
   buffer_.clear();
-  buffered_rows_ = 0;
 }
 
 void SweepJob::finish(SweepState state, std::string error) {

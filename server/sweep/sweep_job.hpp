@@ -1,15 +1,15 @@
 #pragma once
 // One sweep started over HTTP (docs/API.md, "Sweeps"): its state, progress, the aggregates of the
 // cells finished so far, and its rows, appended to a file as they arrive rather than kept in RAM.
-// Core and threads only: rows are written as the text lines the caller's encoder makes, and the
-// grid's labels are text the caller gives, so the JSON stays in the codec.
+// Core and threads only: rows are stored as they are (sweep_rows_file.hpp) and the grid's labels
+// are the caller's own type, held here unseen, so the JSON stays in the codec.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
-#include <functional>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <vector>
@@ -17,6 +17,7 @@
 #include "quadlab/enum_names.hpp"
 #include "quadlab/sweep.hpp"
 #include "sweep_pool.hpp"
+#include "sweep_rows_file.hpp"
 
 namespace quadlab::server {
 
@@ -24,14 +25,9 @@ enum class SweepState { queued, running, done, cancelled, failed };
 
 inline bool finished(SweepState s) { return s == SweepState::done || s == SweepState::cancelled || s == SweepState::failed; }
 
-// What the caller labels a sweep with, as text it wrote itself (JSON, for the HTTP layer).
-struct SweepLabels {
-  std::string axes;                      // the grid's axes
-  std::vector<std::string> cell_values;  // per cell: its values on the axes
-};
-
-// One row as one line of text (no newline), e.g. row_to_json_line.
-using RowEncoder = std::function<std::string(const SweepRow&)>;
+// What the caller labels a sweep's grid with: defined by the codec (sweep_codec.hpp), which alone
+// reads it.
+struct SweepLabels;
 
 struct SweepSnapshot {
   SweepState state = SweepState::queued;
@@ -50,11 +46,11 @@ class SweepJob {
   using Clock = std::chrono::steady_clock;
 
   // Creates (truncates) the rows file; throws std::runtime_error when it cannot.
-  SweepJob(std::string id, Sweep sweep, SweepLabels labels, std::filesystem::path rows_file, RowEncoder encode);
+  SweepJob(std::string id, Sweep sweep, std::shared_ptr<const SweepLabels> labels, std::filesystem::path rows_file);
 
   const std::string& id() const { return id_; }
   const Sweep& sweep() const { return sweep_; }
-  const SweepLabels& labels() const { return labels_; }
+  const SweepLabels& labels() const { return *labels_; }
   const std::filesystem::path& rows_path() const { return rows_path_; }
 
   // The state now, with the finished cells from index `cells_from` on.
@@ -62,11 +58,7 @@ class SweepJob {
   // Waits until the version passes `seen` or `until` comes, then snapshots.
   SweepSnapshot wait(std::uint64_t seen, std::size_t cells_from, Clock::time_point until) const;
 
-  // Writes out buffered rows; the rows file's first `bytes` are then `rows` whole lines.
-  struct RowsExtent {
-    std::uintmax_t bytes = 0;
-    long long rows = 0;
-  };
+  // Writes out buffered rows; the rows file then holds the extent's rows whole.
   RowsExtent flush_rows();
 
   // Workers stop before their next run; a queued sweep is cancelled at once.
@@ -88,9 +80,8 @@ class SweepJob {
 
   const std::string id_;
   const Sweep sweep_;
-  const SweepLabels labels_;
+  const std::shared_ptr<const SweepLabels> labels_;
   const std::filesystem::path rows_path_;
-  const RowEncoder encode_;
   std::atomic<bool> cancel_{false};
   std::atomic<int> streams_{0};
 
@@ -105,9 +96,8 @@ class SweepJob {
   std::vector<SweepRow> cell_rows_;  // the rows of the cell in progress
   std::vector<CellAggregate> cells_;
   std::ofstream file_;
-  std::string buffer_;               // rows not yet written to file_
+  std::vector<SweepRow> buffer_;     // rows not yet written to file_
   RowsExtent written_;
-  long long buffered_rows_ = 0;
 };
 
 }  // namespace quadlab::server

@@ -40,12 +40,11 @@ SweepManager::~SweepManager() {
   std::filesystem::remove_all(folder_, ignored);
 }
 
-std::shared_ptr<SweepJob> SweepManager::create(Sweep sweep, SweepLabels labels) {
+std::shared_ptr<SweepJob> SweepManager::create(Sweep sweep, std::shared_ptr<const SweepLabels> labels) {
   const std::lock_guard lock(mutex_);
   if (static_cast<int>(jobs_.size()) >= config_.max_kept && !evict_one_finished()) return nullptr;
   const std::string id = random_id('w');
-  auto job = std::make_shared<SweepJob>(id, std::move(sweep), std::move(labels), folder_ / (id + ".jsonl"),
-                                        config_.encode_row);
+  auto job = std::make_shared<SweepJob>(id, std::move(sweep), std::move(labels), folder_ / (id + ".rows"));
   jobs_.emplace(id, job);
   order_.push_back(id);
   queue_.push_back(job);

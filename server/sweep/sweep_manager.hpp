@@ -26,7 +26,6 @@ struct SweepManagerConfig {
   int jobs = 0;               // worker threads per running sweep; 0: the cores
   int worker_nice = 10;       // niceness added to sweep workers (live sessions win the CPU)
   SolveGate* gate = nullptr;  // shared with interactive solves (solve_gate.hpp)
-  RowEncoder encode_row;      // one row → one line of the rows file
 };
 
 class SweepManager {
@@ -37,7 +36,7 @@ class SweepManager {
   SweepManager& operator=(const SweepManager&) = delete;
 
   // Registers and queues a sweep; null when max_kept sweeps are kept and none has finished.
-  std::shared_ptr<SweepJob> create(Sweep sweep, SweepLabels labels);
+  std::shared_ptr<SweepJob> create(Sweep sweep, std::shared_ptr<const SweepLabels> labels);
   std::shared_ptr<SweepJob> find(const std::string& id) const;
   // Cancels the sweep and removes it and its rows file, without waiting for its workers (they
   // stop before their next run); false for an unknown id.
