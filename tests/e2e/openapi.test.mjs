@@ -127,6 +127,9 @@ describe('OpenAPI document against real responses', () => {
     await call('GET', `${path}/recording`);
     await call('GET', `${path}/recording?format=csv`);
     await call('GET', `${path}/recording?format=xml`);
+    await call('GET', `${path}/metrics`);
+    await call('GET', `${path}/metrics?steps=3`);
+    await call('GET', `${path}/metrics?steps=0`);
     // The stream: its status and type, then the connection is dropped.
     const controller = new AbortController();
     const res = await fetch(`${server.url}${path}/events`, { signal: controller.signal });

@@ -167,10 +167,10 @@ test('compare controllers: LQR, TV-LQR, iLQR and MPC on the same pushes as four 
     assert.deepEqual(linked.map((p) => [p.name, p.overrides.controller.type]), [['circle · LQR', 'lqr'], ['circle · TV-LQR', 'tvlqr'], ['circle · iLQR', 'ilqr'], ['circle · MPC', 'mpc']]);
     await page.evaluate(() => localStorage.clear());
     const flown = [];
-    page.on('response', (r) => { if (r.url().endsWith('/api/runs')) flown.push(r.status()); }); // a busy solve gate answers 429 first
+    page.on('response', (r) => { if (r.url().endsWith('/api/compare')) flown.push(r.status()); }); // a busy solve gate answers 429 first
     await page.reload();
     await page.waitForFunction(() => window.__quadlab.pins().pins.length === 4, null, { timeout: 30_000 });
-    assert.equal(flown.filter((status) => status === 200).length, 4, `each pin flown again by POST /api/runs (${flown})`);
+    assert.equal(flown.filter((status) => status === 200).length, 4, `each pin flown again, and scored, by POST /api/compare (${flown})`);
     const again = (await tableRows(page)).filter((r) => r.run === 'pin');
     again.forEach((row, i) => assertRow(row, table[i], `${row.name} from the link`));
 

@@ -113,7 +113,7 @@ async function pin() {
   } catch (err) {
     deps.toast('warn', `The pin's figures could not be scored (${err.message}).`);
   }
-  setPins(addPin(pins, { scenario, overrides, spec, log, metrics }));
+  setPins(addPin(pins, { scenario, overrides, spec, log, metrics, defaults: defaults[scenario] }));
 }
 
 // The solve gate may be busy (429 with Retry-After): try again a few times.
