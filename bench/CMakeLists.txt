@@ -7,6 +7,7 @@ add_executable(quadlab_bench
   bench_tvlqr.cpp
   bench_closed_loop.cpp
   bench_mpc.cpp
+  bench_riccati.cpp
 )
 target_link_libraries(quadlab_bench PRIVATE quadlab::core benchmark::benchmark_main)
 

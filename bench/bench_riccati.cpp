@@ -1,0 +1,61 @@
+// The backward Riccati sweep alone on the Euler quadrotor: the stages of the converged flip
+// (free, and boxed with thrust in [0, 10]), formed on the fly as IlqrSolver::backwardPass forms
+// them, at μ = 0.01. Time per stage is the figure the README's GFLOP/s is computed from.
+#include <benchmark/benchmark.h>
+
+#include <vector>
+
+#include "quadlab/plan.hpp"
+#include "quadlab/riccati.hpp"
+#include "quadlab/scenarios.hpp"
+
+namespace {
+
+using namespace quadlab;
+
+void sweep(benchmark::State& state, bool limited) {
+  Spec spec = *scenario_spec("flip");
+  if (limited) {
+    spec.controller.u_min = Vec2::Zero();
+    spec.controller.u_max = Vec2::Constant(10.0);
+  }
+  const Plan plan = make_plan(spec, spec.initial_state);
+  const Problem& p = plan.problem;
+  const PlanarQuadrotor model(spec.model);
+  const int N = p.horizon();
+  std::vector<SinCos> sc(N);
+  for (int n = 0; n < N; ++n) sc[n] = sincos_theta(plan.z[n]);
+  std::vector<Mat26> K(N);
+  std::vector<Vec2> k(N, Vec2::Zero());
+  Value V_N;
+  V_N.Vxx = p.terminal_hessian();
+  V_N.Vx = p.terminal_gradient(plan.z[N]);
+  const Mat2 R = p.r.asDiagonal();
+  const Vec2 no_min = Vec2::Constant(-INFINITY), no_max = Vec2::Constant(INFINITY);
+  const bool boxed = p.limited();
+  for (auto _ : state) {
+    const auto stage_at = [&](int n) {
+      const Vec2& u = plan.u[n];
+      return EulerLqStage{.AB = model.euler_jacobians(u, sc[n]),
+                          .q = p.q[n],
+                          .lz = p.q[n].cwiseProduct(plan.z[n] - p.z_des[n]),
+                          .R = R,
+                          .lu = p.r.cwiseProduct(u - p.u_ref),
+                          .du_min = boxed ? Vec2(p.u_min - u) : no_min,
+                          .du_max = boxed ? Vec2(p.u_max - u) : no_max};
+    };
+    const SweepResult r = riccati_sweep(N, stage_at, V_N, 0.01, boxed, K, k);
+    benchmark::DoNotOptimize(r.dV_linear);
+    benchmark::ClobberMemory();
+  }
+  state.counters["time_per_stage"] =
+      benchmark::Counter(N, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_RiccatiSweepFlip(benchmark::State& s) { sweep(s, false); }
+void BM_RiccatiSweepFlipBoxed(benchmark::State& s) { sweep(s, true); }
+
+}  // namespace
+
+BENCHMARK(BM_RiccatiSweepFlip)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RiccatiSweepFlipBoxed)->Unit(benchmark::kMicrosecond);
