@@ -57,6 +57,12 @@ if(QUADLAB_MARCH)
 else()
   message(STATUS "quadlab: QUADLAB_ARCH=${QUADLAB_ARCH}: the compiler's baseline (any x86-64)")
 endif()
+# The AVX2 Riccati stage (riccati.hpp; x86-64-v3 only): 25 % off the backward sweep, but it
+# agrees with the exact scalar step to rounding, not bit for bit (README "Performance").
+option(QUADLAB_FAST_MATH_KERNELS "Run the vectorised kernels that round differently from the exact path" OFF)
+if(QUADLAB_FAST_MATH_KERNELS)
+  add_compile_definitions(QUADLAB_FAST_MATH_KERNELS)
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 

@@ -12,6 +12,7 @@ add_executable(quadlab_core_tests
   test_mpc.cpp
   test_sweep.cpp
   test_compare.cpp
+  test_riccati_kernels.cpp
 )
 target_link_libraries(quadlab_core_tests PRIVATE quadlab::core GTest::gtest_main)
 gtest_discover_tests(quadlab_core_tests DISCOVERY_TIMEOUT 60)
