@@ -466,6 +466,7 @@ describe('quadlab dashboard', () => {
         }
         for (const note of ['#toasts .toast-warn', '#thrust-warning']) {
           for (const other of ['#charts', '#controls', '#statusbar']) {
+            if (!boxes[other]) continue; // under 1100 px the panel is a drawer, shut (layout.test.mjs)
             assert.ok(!overlap(boxes[note], boxes[other]), `${size.width}×${size.height}: ${note} covers ${other}`);
           }
           const [b, sc] = [boxes[note], boxes['#scene']];

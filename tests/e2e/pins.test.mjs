@@ -197,8 +197,9 @@ for (const viewport of [{ width: 1280, height: 720 }, { width: 1024, height: 768
         const chart = await box(id);
         assert.ok(chart.y + chart.height <= table.y + 0.5, `${id} ends above the table`);
       }
+      // Under 1100 px the panel is a drawer, shut (layout.test.mjs): the table then ends inside the window.
       const panel = await box('#controls');
-      assert.ok(table.x + table.width <= panel.x + 0.5, 'the table stays left of the panel');
+      assert.ok(table.x + table.width <= (panel?.x ?? viewport.width) + 0.5, 'the table stays left of the panel');
       const rows = await page.$$eval('#pin-table tr', (trs) => trs.map((tr) => tr.getBoundingClientRect().bottom));
       assert.equal(rows.length, 6, 'the header, the live run and four pins');
       assert.ok(Math.max(...rows) <= table.y + table.height + 0.5, 'every row inside the table box');

@@ -20,6 +20,7 @@ import * as replayView from './replay/replay_view.js';
 import * as pinView from './pins/pin_view.js';
 import * as sweepPanel from './sweep/sweep_panel.js';
 import { initTab } from './sweep/sweep_tab.js';
+import { initDrawer } from './panel/drawer.js';
 
 const $ = (selector) => document.querySelector(selector);
 // Page-load stages as performance marks (the browser suite reports them: tests/e2e/figures.test.mjs).
@@ -52,6 +53,7 @@ function wire() {
     error: (message) => status.toast('error', message),
   });
   lqrInfo.init(gui.panel());
+  initDrawer($('#panel-toggle'), $('#controls'));
   pinView.init($('#pins'), {
     liveLog: page.log, app: page.app, refresh: page.refreshPlots, saveUrl: page.saveUrl, toast: status.toast,
   });
