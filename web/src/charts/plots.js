@@ -3,6 +3,7 @@
 import uPlot from 'uplot';
 import 'uplot/dist/uPlot.min.css';
 import { costNote, fixedTicks, replanRange } from './chart_axes.js';
+import { referenceColumn, trackingColumns } from './tracking_columns.js';
 
 const WINDOW_S = 10; // rolling window while flying; the whole run is shown when paused
 const SYNC_KEY = 'quadlab-time';
@@ -66,6 +67,15 @@ const TIME_CHARTS = [
       return [log.u[0].slice(i0), log.u[1].slice(i0), constant(n, hover), constant(n, uMin), constant(n, uMax)];
     },
     overlaid: (log) => [log.u[0], log.u[1]],
+  },
+  {
+    // How far off the vehicle flies: from the plan in force (none for a saved run, which holds no
+    // plans) and from the reference; a pin's line is its distance from the reference.
+    id: 'tracking',
+    unit: 'error (m)',
+    series: [line('from plan (m)', '#8fd16a'), line('from ref (m)', '#c77dff')],
+    columns: (log, i0, limits, planAt) => trackingColumns(log, i0, planAt),
+    overlaid: (log) => [referenceColumn(log)],
   },
 ];
 
@@ -192,6 +202,7 @@ export function init(root) {
  * model: {log (RunLog), live (rolling window?), limits: {hover, uMin, uMax}, controller (its type),
  *         holding (the live run is past its horizon: an empty cost chart says why),
  *         overlay: {extent, draw} or null (other runs over the time charts; a new object redraws),
+ *         planAt: n → the plan in force at step n ({from, z}) or null, for the tracking chart (null: none),
  *         cost: {version, iterations[], costs[]}, solves: {version, n[], ms[], iterations[]}}.
  * Redraws on the next animation frame, only what changed.
  */
@@ -274,7 +285,7 @@ function draw() {
     const t = log.t.slice(i0);
     for (const chart of TIME_CHARTS) {
       const { plot } = charts.get(chart.id);
-      plot.setData([t, ...chart.columns(log, i0, limits)]);
+      plot.setData([t, ...chart.columns(log, i0, limits, model.planAt)]);
       if (zoom) plot.setScale('x', zoom); // setData re-fitted x to the data
     }
     drawn = { ...drawn, version: log.version, live, log, overlay };

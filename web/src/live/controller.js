@@ -145,7 +145,8 @@ export function refreshPlots() {
   const controller = state.spec?.controller?.type ?? state.plan?.controller;
   const limits = thrustLines(shown ? shown.spec : state.spec);
   const holding = !shown && state.run?.status === 'holding';
-  plots.update({ log: shown?.log ?? log, live, limits, cost: state.cost, solves: state.solves, controller, holding, overlay: pinView.overlay() });
+  const planAt = shown && shown.log !== log ? null : (n) => plans.at(n); // a saved run has no plans
+  plots.update({ log: shown?.log ?? log, live, limits, cost: state.cost, solves: state.solves, controller, holding, overlay: pinView.overlay(), planAt });
 }
 
 /** The link: the settings and the pins (once a session runs, so it names the scenario shown). */
