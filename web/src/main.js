@@ -99,7 +99,7 @@ window.__quadlab = {
   get app() { return page.app(); },
   get sessionId() { return page.sessionId(); },
   log: page.log, params: gui.params, pins: pinView.debug, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats,
-  vehiclePose: scene.vehiclePose, planShown: scene.planShown, viewBox: scene.viewBox, chartZoom: plots.zoomed, replay: replayView.debug, lqrInfo: lqrInfo.debug,
+  vehiclePose: scene.vehiclePose, ghosts: scene.ghostsShown, planShown: scene.planShown, viewBox: scene.viewBox, chartZoom: plots.zoomed, replay: replayView.debug, lqrInfo: lqrInfo.debug,
   chartCursors: plots.cursors, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
 };
 

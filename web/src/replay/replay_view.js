@@ -108,6 +108,7 @@ function backToLive() {
   const fromFile = state.source === 'file';
   state = replay.following(state.speed);
   plots.setCursorTime(null);
+  scene.showGhosts(null); // live: no pinned run at a shown t
   deps.showLive(fromFile); // the live plan's path again
   deps.refresh();
   show();
@@ -142,6 +143,7 @@ function draw() {
   shownPlan = state.source === 'live' ? deps.planAt(log.n[i]) : null;
   scene.showPlanPath(shownPlan?.z ?? null);
   plots.setCursorTime(log.t[i]);
+  scene.showGhosts(log.t[i]); // every pinned run at the same t
 }
 
 function show() {

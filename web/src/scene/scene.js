@@ -8,6 +8,7 @@ import { attachPointer } from './scene_pointer.js';
 import { createOffscreenArrow } from './offscreen.js';
 import { rotorLayout } from './rotors.js';
 import { draggableTargets } from './target_drag.js';
+import { createGhosts } from './ghosts.js';
 
 export const COLORS = {
   background: 0x10151b,
@@ -25,7 +26,8 @@ const TRAIL_POINTS = 600; // 6 s at dt = 0.01
 const ARROW_M_PER_N = 0.1; // thrust arrow length per newton (hover ≈ 0.29 m)
 
 let container, renderer, scene, camera, controls;
-let vehicle, arrows, planPath, trail, referenceGroup, desMarker, offscreen, pinGroup;
+let vehicle, arrows, planPath, trail, referenceGroup, desMarker, offscreen, pinGroup, ghosts;
+let vehicleArm = 0.25; // the vehicle model's arm (m): the pins' ghosts are drawn with it
 let handles = []; // the reference's draggable targets (target_drag.js)
 let hooks = {};
 let vehicleMoved = false; // a new pose waits for the next render (onVehicleDrawn)
@@ -73,6 +75,9 @@ export function init(element, sceneHooks) {
   scene.add(trail);
   pinGroup = new THREE.Group(); // pinned runs' paths, under the live trail
   scene.add(pinGroup);
+  const ghostGroup = new THREE.Group(); // the pins' vehicles while replaying (ghosts.js)
+  scene.add(ghostGroup);
+  ghosts = createGhosts(ghostGroup);
 
   // The left button pushes or drags a target (scene_pointer.js); right or middle drag pans, the wheel zooms.
   controls = new OrbitControls(camera, renderer.domElement);
@@ -131,6 +136,7 @@ function animate() {
 
 /** Rebuilds the vehicle for an arm length r (m): body, rotor 1 at +x, rotor 2 at −x, arrows. */
 export function setVehicleModel(arm) {
+  vehicleArm = arm;
   if (vehicle) scene.remove(vehicle);
   vehicle = new THREE.Group();
   const body = new THREE.Mesh(
@@ -231,6 +237,7 @@ export function showPins(pins) {
     child.material.dispose();
     pinGroup.remove(child);
   }
+  ghosts.setPins(pins);
   for (const { colour, log } of pins) {
     const points = log.t.map((_, i) => [log.z[0][i], log.z[2][i]])
       .filter(([x, y]) => Number.isFinite(x) && Number.isFinite(y)) // a diverged run's nulls
@@ -240,6 +247,15 @@ export function showPins(pins) {
   }
   dirty = true;
 }
+
+/** The pins' vehicles, faint, at their poses at t (s), the replayed t; null: none (live). */
+export function showGhosts(t) {
+  ghosts.place(t, vehicleArm);
+  dirty = true;
+}
+
+/** The ghosts drawn ([{colour, t, z}]), for tests. */
+export const ghostsShown = () => ghosts.shown();
 
 /** A pose marker: a bar across the body at angle θ with a tick along body +y (thrust up). */
 function poseMarker(x, y, theta, arm) {
