@@ -23,14 +23,15 @@ try {
   const cdp = await browser.context.newCDPSession(page);
   await cdp.send('Performance.enable', { timeDomain: 'threadTicks' });
   await sleep(1000); // past the first plan's drawing
-  const a = await metrics(cdp);
+  const frames = () => page.evaluate(() => window.__quadlab.app.metrics.frameEvents);
+  const [a, framesA] = [await metrics(cdp), await frames()];
   await sleep(SECONDS * 1000);
-  const b = await metrics(cdp);
+  const [b, framesB] = [await metrics(cdp), await frames()];
   const d = Object.fromEntries(KEYS.map((k) => [k, b[k] - a[k]]));
   const wall = b.time - a.time;
   const work = d.ScriptDuration + d.LayoutDuration + d.RecalcStyleDuration;
   const pct = (v, of) => `${((100 * v) / of).toFixed(1)} %`;
-  console.log(`circle at 1× for ${wall.toFixed(1)} s (frames received: ${await page.evaluate(() => window.__quadlab.log.length)})`);
+  console.log(`circle at 1× for ${wall.toFixed(1)} s (${framesB - framesA} frame events)`);
   for (const k of KEYS) console.log(`  ${k.padEnd(20)} ${(d[k] * 1000).toFixed(0).padStart(6)} ms  ${pct(d[k], wall)} of the wall clock`);
   console.log(`script + layout + style: ${pct(work, wall)} of the wall clock, ${pct(work, d.TaskDuration)} of the main thread's tasks (target ≤ 35 %)`);
   await page.close();
