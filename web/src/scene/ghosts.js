@@ -25,39 +25,53 @@ function ghostBody(arm, colour) {
   return body;
 }
 
-/** The ghosts' state: the group they hang in (inside the scene), the pins and the t shown. */
+/** The ghosts' state: the group they hang in (inside the scene), the pins and the t shown. One
+ *  body per pin, built when the pins or the arm change and moved at each replayed step. */
 export function createGhosts(group) {
   let pins = [];
+  let bodies = []; // one per pin, in pins' order
+  let builtArm = null;
   let shown = []; // [{colour, t, z}] as last placed, for tests
 
-  const clear = () => {
-    for (const child of [...group.children]) {
-      child.traverse((o) => o.geometry?.dispose());
-      group.remove(child);
+  const dispose = () => {
+    for (const body of bodies) {
+      body.traverse((o) => o.geometry?.dispose());
+      body.children[0]?.material.dispose(); // one material for the whole body
+      group.remove(body);
     }
-    shown = [];
+    bodies = [];
+    builtArm = null;
+  };
+  const build = (arm) => {
+    dispose();
+    bodies = pins.map(({ colour }) => ghostBody(arm, colour));
+    bodies.forEach((b) => group.add(b));
+    builtArm = arm;
   };
 
   return {
     /** The pinned runs ([{colour, log}]); their ghosts come at the next place(). */
     setPins(next) {
       pins = next;
-      clear();
+      dispose();
+      shown = [];
     },
     /** Each pin's ghost at t (s) for a vehicle of arm r; t null: none (live). */
     place(t, arm) {
-      clear();
-      if (t === null) return;
-      for (const { colour, log } of pins) {
-        const i = stepAtTime(log, t);
+      shown = [];
+      if (t !== null && arm !== builtArm) build(arm);
+      pins.forEach(({ colour, log }, k) => {
+        const body = bodies[k];
+        if (!body) return;
+        const i = t === null ? -1 : stepAtTime(log, t);
         const z = i >= 0 ? log.z.map((c) => c[i]) : null;
-        if (!z || !Number.isFinite(z[0]) || !Number.isFinite(z[2])) continue; // before its start, or diverged
-        const body = ghostBody(arm, colour);
+        // Before its start or diverged (its nulls): no ghost.
+        body.visible = Boolean(z) && Number.isFinite(z[0]) && Number.isFinite(z[2]);
+        if (!body.visible) return;
         body.position.set(z[0], z[2], 0.9); // under the vehicle (z = 1), over the paths
         body.rotation.z = z[4];
-        group.add(body);
         shown.push({ colour, t: log.t[i], z });
-      }
+      });
     },
     /** The ghosts as placed: [{colour, t, z}], for tests. */
     shown: () => structuredClone(shown),
