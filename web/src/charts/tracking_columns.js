@@ -33,5 +33,14 @@ export function trackingColumns(log, i0, planAt) {
   return [plan, ref];
 }
 
-/** The distance from the reference over the whole of `log` (a pin's line over the chart). */
-export const referenceColumn = (log) => trackingColumns(log, 0, null)[1];
+const referenceCache = new WeakMap(); // log → {version, column}: a pin's log never changes
+
+/** The distance from the reference over the whole of `log` (a pin's line over the chart), kept
+ *  until the log changes: the overlay asks for it at every draw, twice (its extent, its line). */
+export function referenceColumn(log) {
+  const kept = referenceCache.get(log);
+  if (kept && kept.version === log.version) return kept.column;
+  const column = trackingColumns(log, 0, null)[1];
+  referenceCache.set(log, { version: log.version, column });
+  return column;
+}
