@@ -20,6 +20,7 @@ import * as replayView from './replay/replay_view.js';
 import * as pinView from './pins/pin_view.js';
 import * as sweepPanel from './sweep/sweep_panel.js';
 import { initTab } from './sweep/sweep_tab.js';
+import { initDrawer } from './panel/drawer.js';
 
 const $ = (selector) => document.querySelector(selector);
 // Page-load stages as performance marks (the browser suite reports them: tests/e2e/figures.test.mjs).
@@ -52,6 +53,7 @@ function wire() {
     error: (message) => status.toast('error', message),
   });
   lqrInfo.init(gui.panel());
+  initDrawer($('#panel-toggle'), $('#controls'));
   pinView.init($('#pins'), {
     liveLog: page.log, app: page.app, sessionId: page.sessionId, refresh: page.refreshPlots, saveUrl: page.saveUrl, toast: status.toast,
   });
@@ -97,7 +99,7 @@ window.__quadlab = {
   get app() { return page.app(); },
   get sessionId() { return page.sessionId(); },
   log: page.log, params: gui.params, pins: pinView.debug, sweep: sweepPanel.debug, worldToClient: scene.worldToClient, sceneStats: scene.stats,
-  vehiclePose: scene.vehiclePose, planShown: scene.planShown, viewBox: scene.viewBox, chartZoom: plots.zoomed, replay: replayView.debug, lqrInfo: lqrInfo.debug,
+  vehiclePose: scene.vehiclePose, ghosts: scene.ghostsShown, planShown: scene.planShown, viewBox: scene.viewBox, chartZoom: plots.zoomed, replay: replayView.debug, lqrInfo: lqrInfo.debug,
   chartCursors: plots.cursors, plotLengths: plots.lengths, plotRanges: plots.xRanges, axisTitles: plots.axisTitles,
 };
 
