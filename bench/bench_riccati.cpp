@@ -31,19 +31,9 @@ void sweep(benchmark::State& state, bool limited) {
   V_N.Vxx = p.terminal_hessian();
   V_N.Vx = p.terminal_gradient(plan.z[N]);
   const Mat2 R = p.r.asDiagonal();
-  const Vec2 no_min = Vec2::Constant(-INFINITY), no_max = Vec2::Constant(INFINITY);
   const bool boxed = p.limited();
   for (auto _ : state) {
-    const auto stage_at = [&](int n) {
-      const Vec2& u = plan.u[n];
-      return EulerLqStage{.AB = model.euler_jacobians(u, sc[n]),
-                          .q = p.q[n],
-                          .lz = p.q[n].cwiseProduct(plan.z[n] - p.z_des[n]),
-                          .R = R,
-                          .lu = p.r.cwiseProduct(u - p.u_ref),
-                          .du_min = boxed ? Vec2(p.u_min - u) : no_min,
-                          .du_max = boxed ? Vec2(p.u_max - u) : no_max};
-    };
+    const auto stage_at = [&](int n) { return euler_lq_stage(model, p, n, plan.z[n], plan.u[n], sc[n], R, boxed); };
     const SweepResult r = riccati_sweep(N, stage_at, V_N, 0.01, boxed, K, k);
     benchmark::DoNotOptimize(r.dV_linear);
     benchmark::ClobberMemory();

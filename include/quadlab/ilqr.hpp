@@ -51,6 +51,22 @@ struct Solution {
   double solve_ms = 0.0;
 };
 
+// Stage n of problem p about the trajectory point (z, u), as the Euler quadrotor's closed-form LQ
+// stage: sc is (sin θ, cos θ) at z and R = diag(p.r), both computed once by the caller. Inlined
+// into the sweep's stage provider, as the sweep needs for its speed and its digits.
+template <class Dynamics>
+[[gnu::always_inline]] inline EulerLqStage euler_lq_stage(const Dynamics& model, const Problem& p, int n, const Vec6& z,
+                                                          const Vec2& u, const SinCos& sc, const Mat2& R, bool boxed) {
+  const Vec2 open = Vec2::Constant(INFINITY);
+  return EulerLqStage{.AB = model.euler_jacobians(u, sc),
+                      .q = p.q[n],
+                      .lz = p.q[n].cwiseProduct(z - p.z_des[n]),
+                      .R = R,
+                      .lu = p.r.cwiseProduct(u - p.u_ref),
+                      .du_min = boxed ? Vec2(p.u_min - u) : Vec2(-open),
+                      .du_max = boxed ? Vec2(p.u_max - u) : open};
+}
+
 // Dynamics is any type with `Vec6 step(z, u)` and `Jacobians linearize(z, u)` (PlanarQuadrotor,
 // or a linear model in the tests). A PlanarQuadrotor with the Euler integrator takes the
 // structured path: the rollout keeps sinθ, cosθ of every stage and the backward pass builds A, B
@@ -271,19 +287,9 @@ class IlqrSolver {
     V_N.Vx = p.terminal_gradient(sol_.z[N_]);
     if constexpr (kHasEulerPath) {
       if (euler_) {
-        // R and the open bounds once a sweep: cost_terms per stage made the flip 15% slower.
+        // R once a sweep: cost_terms per stage made the flip 15% slower.
         const Mat2 R = p.r.asDiagonal();
-        const Vec2 no_min = Vec2::Constant(-INFINITY), no_max = Vec2::Constant(INFINITY);
-        const auto stage_at = [&](int n) {
-          const Vec2& u = sol_.u[n];
-          return EulerLqStage{.AB = dynamics_.euler_jacobians(u, sc_[n]),
-                              .q = p.q[n],
-                              .lz = p.q[n].cwiseProduct(sol_.z[n] - p.z_des[n]),
-                              .R = R,
-                              .lu = p.r.cwiseProduct(u - p.u_ref),
-                              .du_min = limited_ ? Vec2(p.u_min - u) : no_min,
-                              .du_max = limited_ ? Vec2(p.u_max - u) : no_max};
-        };
+        const auto stage_at = [&](int n) { return euler_lq_stage(dynamics_, p, n, sol_.z[n], sol_.u[n], sc_[n], R, limited_); };
         return riccati_sweep(N_, stage_at, V_N, mu_, limited_, sol_.K, sol_.k);
       }
     }
