@@ -274,6 +274,9 @@ describe('replay', { concurrency: false }, () => {
         const [min, max] = window.__quadlab.plotRanges().position;
         return min <= a && max >= b;
       }, [run.t[0], run.t.at(-1)]);
+      // The charts redraw on their next frame: under load the cursor lands a moment after the pose.
+      await page.waitForFunction((t) => window.__quadlab.chartCursors().position?.t === t, run.t[middle], { timeout: 5000 })
+        .catch(() => {});
       assert.equal((await debug(page, () => window.__quadlab.chartCursors())).position.t, run.t[middle]);
       await page.locator('#timeline').getByText(/replay of flip-run\.json · t = /).waitFor();
       // The pills still describe the live session (hover), and say so.
