@@ -66,6 +66,10 @@ struct FlownRow {
 inline Trajectory flown_trajectory(std::span<const StepRecord> steps, int horizon, std::size_t count) {
   const std::size_t states = std::min({count, steps.size(), static_cast<std::size_t>(horizon) + 1});
   Trajectory tr;
+  tr.t.reserve(states);
+  tr.z.reserve(states);
+  tr.z_des.reserve(states);
+  tr.u.reserve(states);
   for (std::size_t n = 0; n < states; ++n) {
     tr.t.push_back(steps[n].t);
     tr.z.push_back(steps[n].z);

@@ -19,7 +19,6 @@ export function figuresOf(row, steps) {
 
 /** How many of the run's steps a row scores: up to the last one the log holds, at most step N. */
 export function stepsToScore(log, horizon) {
-  let steps = 0;
-  for (let i = 0; i < log.length; i++) if (log.n[i] <= horizon) steps = Math.max(steps, log.n[i] + 1);
-  return steps;
+  if (!log.length) return 0;
+  return Math.min(log.n[log.length - 1], horizon) + 1; // n only grows within a run
 }

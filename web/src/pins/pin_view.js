@@ -19,7 +19,7 @@ let pins = [];
 let chartOverlay = pinOverlay(pins); // the pins' lines on the charts, made again when the pins change
 let comparing = false;
 let deps = {};
-let shownVersion = -1; // the live log's version and the spec the live row was asked for
+let shownSteps = -1; // the steps and the spec the live row was asked for
 let shownSpec = null;
 let liveFigures = null; // the server's figures for the live run, as last answered
 let asking = false; // one metrics request at a time
@@ -34,7 +34,9 @@ export function init(root, d) {
   deps = d;
   table.init(root, { pin, compare, clear: () => setPins([]), unpin: (name) => setPins(removePin(pins, name)) });
   setInterval(() => {
-    if (deps.liveLog.version !== shownVersion || deps.app().spec !== shownSpec) askLiveFigures();
+    const { spec } = deps.app();
+    // Holding past N, the steps scored stop growing: nothing new to ask for.
+    if (spec !== shownSpec || (spec && stepsToScore(deps.liveLog, spec.horizon) !== shownSteps)) askLiveFigures();
   }, TABLE_MS);
   showTable();
 }
@@ -51,11 +53,11 @@ async function serverFigures(steps) {
 async function askLiveFigures() {
   if (asking) return;
   asking = true;
-  const version = deps.liveLog.version;
   const { spec } = deps.app();
+  const steps = spec ? stepsToScore(deps.liveLog, spec.horizon) : 0;
   try {
-    liveFigures = spec ? await serverFigures(stepsToScore(deps.liveLog, spec.horizon)) : null;
-    shownVersion = version;
+    liveFigures = spec ? await serverFigures(steps) : null;
+    shownSteps = steps;
     shownSpec = spec;
   } catch {
     // a session replaced or gone meanwhile: the next tick asks the new one
